@@ -28,7 +28,7 @@ exclude_patterns:
   - tests
   - README.md
   - book/_ext
-# Pages that are not in _toc.yml are neither built nor executed (e.g. book/templates/).
+# Pages that are not in _toc.yml are neither built nor executed.
 only_build_toc_files: true
 
 execute:
@@ -39,7 +39,6 @@ execute:
   # they are and the sweep template is never executed by the book.
   exclude_patterns:
     - "book/athletes/*"
-    - "book/templates/*"
 
 parse:
   myst_enable_extensions:

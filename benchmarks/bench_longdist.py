@@ -1,7 +1,7 @@
 """Benchmark: the long-distance v_max map over the paper's 2 mm grid.
 
 Map: X -100..200 mm, Y 200..500 mm at 2 mm (22,801 shoulder positions x 360 alpha), solved exactly
-(`rcmodel.longdist.max_speed`, float32 terms, threads). Reference, in the same process: a
+(`rcmodel.model.longdist.max_speed`, float32 terms, threads). Reference, in the same process: a
 paper-style scalar loop (pure Python: for each position raise v by 0.01 m/s while W(v) > E_n(v),
 recomputing the 360 points at every speed, joint speeds from a second point on the rim) timed on a
 sample of positions and scaled to the whole grid.
@@ -20,9 +20,9 @@ import tracemalloc
 
 import numpy as np
 
-from rcmodel import longdist, resistance, strength
-from rcmodel.config import load
-from rcmodel.search import grid_mm
+from rcmodel.inputs.config import load
+from rcmodel.model import longdist, resistance, strength
+from rcmodel.model.search import grid_mm
 
 
 def scalar_v_max(setup, x_m, y_m, step_m_s=0.01):
@@ -76,7 +76,7 @@ def scalar_v_max(setup, x_m, y_m, step_m_s=0.01):
 
 def bisection_map(setup, params, x_m, y_m, halvings=40):
     """Reference: bisection of W(v) - E_n(v) on [0, 15] m/s for all positions at once."""
-    from rcmodel import cycle
+    from rcmodel.model import cycle
 
     e0, e2 = resistance.energy_needed_coefficients(setup)
     out = np.empty(x_m.size)

@@ -28,7 +28,7 @@ def main() -> int:
     files = files[:4]
     with tempfile.TemporaryDirectory(prefix="bench_sweep.") as out:
         t0 = time.perf_counter()
-        run = subprocess.run([sys.executable, "-m", "rcmodel.cli", "sweep", *files, "--out", out,
+        run = subprocess.run([sys.executable, "-m", "rcmodel.apps.cli", "sweep", *files, "--out", out,
                               "--jobs", "2", "--no-progress"], cwd=ROOT, capture_output=True,
                              text=True)
         wall = time.perf_counter() - t0

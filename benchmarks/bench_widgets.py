@@ -1,4 +1,4 @@
-"""Benchmark: the live app's model time per slider change (``rcmodel.widgets.App.compute``).
+"""Benchmark: the live app's model time per slider change (``rcmodel.apps.widgets.App.compute``).
 
 30 slider changes in long-distance mode, cycling over every slider of that mode, and 15 in sprint
 mode (pelvis, anthropometry, mass, resistance), each a fresh value. For each change the model part
@@ -19,7 +19,8 @@ import statistics
 import sys
 import time
 
-from rcmodel import cycle, longdist, widgets
+from rcmodel.apps import widgets
+from rcmodel.model import cycle, longdist
 
 TARGET_MS = 100.0
 

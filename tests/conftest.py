@@ -2,7 +2,7 @@
 
 import pytest
 
-from rcmodel.config import load
+from rcmodel.inputs.config import load
 
 
 @pytest.fixture(scope="session")

@@ -5,8 +5,8 @@ import dataclasses
 import pytest
 import yaml
 
-from rcmodel import cli
-from rcmodel.config import DEFAULT_ATHLETE, InputError, Params, Setup
+from rcmodel.apps import cli
+from rcmodel.inputs.config import DEFAULT_ATHLETE, InputError, Params, Setup
 
 
 def test_paper_dataset_matches_paper_sec_2_3():

@@ -8,8 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rcmodel import cli, cycle, kinematics
-from rcmodel.kinematics import STEP_RAD
+from rcmodel.apps import cli
+from rcmodel.model import cycle, kinematics
+from rcmodel.model.kinematics import STEP_RAD
 
 
 def _jacobian(beta, delta, theta, la, lf):

@@ -7,8 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rcmodel import cli, kinematics
-from rcmodel.kinematics import arm, forward
+from rcmodel.apps import cli
+from rcmodel.model import kinematics
+from rcmodel.model.kinematics import arm, forward
 
 LA, LF, R = 0.250, 0.300, 0.175  # paper sec. 2.3
 BETA = math.radians(20.0)

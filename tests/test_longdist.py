@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from rcmodel import cli, cycle, longdist, resistance, search
+from rcmodel.apps import cli
+from rcmodel.model import cycle, longdist, resistance, search
 
 
 def test_exact_agrees_with_incremental_within_its_step(paper):

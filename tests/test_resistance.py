@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from rcmodel import resistance
-from rcmodel.config import Setup
+from rcmodel.inputs.config import Setup
+from rcmodel.model import resistance
 
 
 def test_samozino_frontal_area_for_175m_60kg():

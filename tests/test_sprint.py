@@ -11,8 +11,9 @@ import time
 import numpy as np
 import pytest
 
-from rcmodel import cli, cycle, kinematics, sprint
-from rcmodel.config import InputError
+from rcmodel.apps import cli
+from rcmodel.inputs.config import InputError
+from rcmodel.model import cycle, kinematics, sprint
 
 D_WHEEL_M = 0.700  # paper sec. 2.3
 
@@ -316,7 +317,7 @@ def test_other_torque_models_race_the_same_way(paper, tmp_path):
     (tmp_path / "torque.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
     (tmp_path / "me.yaml").write_text(
         "name: Table athlete\nathlete: {strength_table: torque.csv}\n", encoding="utf-8")
-    from rcmodel.config import Setup
+    from rcmodel.inputs.config import Setup
 
     table = Setup.from_yaml(tmp_path / "me.yaml")
     ref = brute_force_time(table, params, 0.30, 0.20, 100.0)
@@ -334,8 +335,8 @@ def test_empty_input_gives_empty_arrays(paper):
 
 @pytest.mark.parametrize("distance", [100.0, 400.0])
 def test_speed_curve_figure(paper, distance):
-    from rcmodel import wheelie
     from rcmodel.figures.sprint import speed_curve
+    from rcmodel.model import wheelie
 
     setup, params = paper
     r = sprint.simulate(setup, params, 0.1, 0.05, distance_m=distance)

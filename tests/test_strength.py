@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from rcmodel import strength
-from rcmodel.config import InputError, Params, Setup
+from rcmodel.inputs.config import InputError, Params, Setup
+from rcmodel.model import strength
 
 # literature.md 1e-2 (RBDL Gymnast set in Anderson et al. 2007 form): C4, C5 per actuator
 C45 = {"shoulder flexion": (1.9045, 4.7626), "shoulder extension": (1.6259, 4.0644),

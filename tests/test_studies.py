@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from rcmodel import sensitivity, validation, variants
-from rcmodel.config import Params, Setup
+from rcmodel.inputs.config import Params, Setup
+from rcmodel.studies import sensitivity, validation, variants
 
 
 def test_reproduced_uses_the_stated_tolerances():

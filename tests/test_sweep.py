@@ -18,8 +18,8 @@ import nbformat
 import pytest
 import yaml
 
-from rcmodel import sweep
-from rcmodel.config import DEFAULT_ATHLETE, InputError, Setup
+from rcmodel.apps import sweep
+from rcmodel.inputs.config import DEFAULT_ATHLETE, InputError, Setup
 
 SAFE_NAME = "José / T54 sprinter"
 
@@ -38,7 +38,7 @@ def athlete_file(folder: Path, stem: str, name: str, **changes) -> Path:
 
 def rcmodel(*args, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
-    return subprocess.run([sys.executable, "-m", "rcmodel.cli", *map(str, args)], cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "rcmodel.apps.cli", *map(str, args)], cwd=cwd,
                           capture_output=True, text=True, timeout=timeout, env=env)
 
 
@@ -159,7 +159,7 @@ def test_killed_run_leaves_no_partial_file_and_keeps_the_previous_report(squad, 
     (tmp_path / "jose.yaml").write_bytes(squad["files"][1].read_bytes())
     template = _slow_template(tmp_path)
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
-    proc = subprocess.Popen([sys.executable, "-m", "rcmodel.cli", "sweep", "jose.yaml", "--out",
+    proc = subprocess.Popen([sys.executable, "-m", "rcmodel.apps.cli", "sweep", "jose.yaml", "--out",
                              str(out), "--quick", "--template", str(template)], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     marker = tmp_path / "started.marker"

@@ -39,7 +39,7 @@ START_TIMEOUT_S = 90
 #: Voilà's page template links Font Awesome's CSS from this CDN (the only off-site request).
 FONT_AWESOME = "cdn.jsdelivr.net/npm/@fortawesome/"
 #: Page errors that do not fail the test (none: an anywidget "Failed to initialize model" means a
-#: FigureWidget that ignores updates, see ``defer_figure`` in rcmodel.widgets.App).
+#: FigureWidget that ignores updates, see ``defer_figure`` in rcmodel.apps.widgets.App).
 TOLERATED_ERRORS: set[str] = set()
 UPDATE_TIMEOUT_MS = 30_000
 
@@ -109,7 +109,8 @@ def browser():
 
 
 def _expected_readout(arm_length_mm: float) -> str:
-    from rcmodel import config, longdist
+    from rcmodel.inputs import config
+    from rcmodel.model import longdist
 
     setup, params = config.load()
     s = setup.replace(**{"athlete.arm_length_mm": arm_length_mm})
@@ -136,7 +137,8 @@ def _wait(page, js, arg, what, errors=()):
 
 
 def _expected_sprint_readout(arm_length_mm: float) -> str:
-    from rcmodel import config, sprint
+    from rcmodel.inputs import config
+    from rcmodel.model import sprint
 
     setup, params = config.load()
     s = setup.replace(**{"athlete.arm_length_mm": arm_length_mm})

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from rcmodel import sprint, wheelie
+from rcmodel.model import sprint, wheelie
 
 G = 9.81
 

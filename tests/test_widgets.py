@@ -6,8 +6,10 @@ import pytest
 pytest.importorskip("ipywidgets")
 pytest.importorskip("anywidget")
 
-from rcmodel import config, cycle, longdist, sprint, widgets  # noqa: E402
+from rcmodel.apps import widgets
 from rcmodel.figures import interactive  # noqa: E402
+from rcmodel.inputs import config  # noqa: E402
+from rcmodel.model import cycle, longdist, sprint
 
 
 @pytest.fixture()

@@ -84,7 +84,7 @@ def shoulder_height_grid(setup, params, *, x_mm=80.0, y_mm=SHOULDER_Y_MM,
     The curves are W accumulated over alpha at ``speed_m_s`` (default the paper's 8.88 m/s, as in
     its Fig. 4); ``v_max_m_s`` is each height's own cruising speed.
     """
-    from .. import cycle, kinematics, longdist, resistance
+    from rcmodel.model import cycle, kinematics, longdist, resistance
 
     y_mm = np.asarray(y_mm, float)
     xs = np.full(y_mm.shape, float(x_mm)) / 1000.0
@@ -157,9 +157,9 @@ class PelvisGrid:
 
 def pelvis_grid(setup, params, *, x_mm=PELVIS_X_MM, y_mm=50.0, distance_m=100.0,
                 torso_rule=None) -> PelvisGrid:
-    """Run :func:`rcmodel.sprint.simulate` at pelvis (each x_mm, each y_mm) [mm] (broadcast)."""
-    from .. import sprint
-    from ..config import InputError
+    """Run :func:`rcmodel.model.sprint.simulate` at pelvis (each x_mm, each y_mm) [mm] (broadcast)."""
+    from rcmodel.inputs.config import InputError
+    from rcmodel.model import sprint
 
     xs, ys = np.broadcast_arrays(np.asarray(x_mm, float).ravel(), np.asarray(y_mm, float).ravel())
     ts, vs, tr, vm, msg = [], [], [], [], []

@@ -9,7 +9,7 @@ import plotly.graph_objects as go
 def tornado(table, output: str, *, unit: str, title=None) -> go.Figure:
     """Bars of ``output`` at -20 % and +20 % of each parameter around the base value.
 
-    ``table`` is :func:`rcmodel.sensitivity.one_at_a_time`'s DataFrame; ``output`` is
+    ``table`` is :func:`rcmodel.studies.sensitivity.one_at_a_time`'s DataFrame; ``output`` is
     ``"v_max_m_s"`` or ``"t_100m_s"``. Parameters are sorted by the size of their effect; a
     clipped change (outside the field's allowed range) is marked with an asterisk.
     """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import plotly.graph_objects as go
 
-from .. import kinematics
+from rcmodel.model import kinematics
 
 
 def _circle(r, n=181):
@@ -19,7 +19,7 @@ def workspace(setup, shoulder_mm=None, *, beta_deg=None, inc_form="atan2", pelvi
 
     Parameters
     ----------
-    setup : rcmodel.config.Setup
+    setup : rcmodel.inputs.config.Setup
     shoulder_mm : (float, float), optional
         Shoulder centre [mm]; default the seat's ``shoulder_mm`` (or, with ``pelvis_mm``, the
         shoulder that the pelvis and torso angle give, Annex sprint mapping).

@@ -11,8 +11,8 @@ import dataclasses
 
 import numpy as np
 
-from . import calibrate
-from .config import Params, Setup
+from rcmodel.inputs.config import Params, Setup
+from rcmodel.studies import calibrate
 
 #: name -> (parameter-set changes, athlete-file overrides, what it tests)
 VARIANTS = {
@@ -38,7 +38,7 @@ VARIANTS = {
 #: absolute deg for contact angles.
 TOLERANCES = {"rel": 0.03, "mm": 20.0, "deg": 5.0}
 
-#: The numbers compared (keys of :func:`rcmodel.calibrate.model_numbers`) and their kind.
+#: The numbers compared (keys of :func:`rcmodel.studies.calibrate.model_numbers`) and their kind.
 COMPARED = {
     "long_fine_v_max_m_s": "rel", "long_fine_x_mm": "mm", "long_fine_y_mm": "mm",
     "long_v_max_at_paper_optimum_m_s": "rel", "contact_start_deg": "deg",

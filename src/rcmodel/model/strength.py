@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .config import DATA_DIR, InputError
+from rcmodel.inputs.config import DATA_DIR, InputError
 
 STRENGTH_DIR = DATA_DIR / "strength"
 GRAVITY_M_S2 = 9.81

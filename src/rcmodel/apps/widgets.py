@@ -12,9 +12,9 @@ Structure (testable without a browser)
     ``torso_rule`` and the names in :data:`SLIDERS`).
 ``App.compute(state) -> dict``
     the model part of a slider change, no widgets involved: a validated ``Setup.replace`` copy of
-    the chosen athlete file, then :func:`rcmodel.longdist.max_speed` and
-    :func:`rcmodel.cycle.evaluate` (long distance) or :func:`rcmodel.sprint.simulate` (sprint).
-    It never raises for bad input: an :class:`rcmodel.config.InputError`, or a hand that cannot
+    the chosen athlete file, then :func:`rcmodel.model.longdist.max_speed` and
+    :func:`rcmodel.model.cycle.evaluate` (long distance) or :func:`rcmodel.model.sprint.simulate` (sprint).
+    It never raises for bad input: an :class:`rcmodel.inputs.config.InputError`, or a hand that cannot
     hold the rim, comes back as ``{"ok": False, "message": ...}``. ``result["model_ms"]`` is the
     time it took: about 10 ms for either mode with the default rules (target <= 100 ms,
     ``benchmarks/bench_widgets.py``); the sprint ``step`` torso rule takes about 250 ms.
@@ -34,7 +34,7 @@ one resets every slider to that file's value (with the set's overrides applied).
 athlete-file fields through ``Setup.replace`` (validated like a file, so an out-of-range value is
 a readout message). ``CdA`` always sets a number, also for a file that says ``samozino``.
 Long-distance mode: shoulder X/Y with the trunk fixed at the torso angle. Sprint mode: pelvis X/Y,
-the torso rule of :mod:`rcmodel.sprint` (default: the parameter set's), and the torso angle, which
+the torso rule of :mod:`rcmodel.model.sprint` (default: the parameter set's), and the torso angle, which
 is an input only with the ``fixed`` rule (otherwise the race picks the angle and the workspace is
 drawn at the last cycle's angle).
 
@@ -64,8 +64,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import config, cycle, longdist, resistance
-from . import figures as _figures
+from rcmodel import figures as _figures
+from rcmodel.inputs import config
+from rcmodel.model import cycle, longdist, resistance
 
 MODES = {"long": "Long distance", "sprint": "Sprint (100 m)"}
 
@@ -119,9 +120,9 @@ def parameter_sets() -> list[str]:
 
 
 def sprint_module():
-    """:mod:`rcmodel.sprint`, or ``None`` while it is not available."""
+    """:mod:`rcmodel.model.sprint`, or ``None`` while it is not available."""
     try:
-        from . import sprint
+        from rcmodel.model import sprint
     except ImportError:
         return None
     return sprint if hasattr(sprint, "simulate") else None
@@ -489,7 +490,7 @@ class App:
     def _compute_sprint(setup, params, state) -> dict:
         sprint = sprint_module()
         if sprint is None:
-            raise config.InputError("the sprint model (rcmodel.sprint) is not available yet")
+            raise config.InputError("the sprint model (rcmodel.model.sprint) is not available yet")
         return _sprint_compute(sprint, setup, params, state)
 
     def readout_for(self, result: dict) -> str:
@@ -605,7 +606,7 @@ class App:
             self.sliders[spec.key].layout.display = None if show else "none"
         self.torso_rule.layout.display = None if mode == "sprint" else "none"
         # long distance: the fixed trunk's angle. Sprint: an input only with the ``fixed`` rule;
-        # the other rules pick the best angle inside limits.torso_deg (rcmodel.sprint)
+        # the other rules pick the best angle inside limits.torso_deg (rcmodel.model.sprint)
         self.sliders["torso_deg"].disabled = mode == "sprint" and self.torso_rule.value != "fixed"
 
     # ---- display -----------------------------------------------------------------------------
@@ -626,7 +627,7 @@ class App:
                 "right": [t.to_plotly_json() for t in right.data]}
 
 
-# ---- sprint mode (rcmodel.sprint) ------------------------------------------------------------
+# ---- sprint mode (rcmodel.model.sprint) ------------------------------------------------------------
 
 #: Race length of the sprint mode [m].
 SPRINT_DISTANCE_M = 100.0
@@ -666,7 +667,7 @@ def speed_curve_figure(result):
     import plotly.graph_objects as go
 
     try:
-        from .figures.sprint import speed_curve
+        from rcmodel.figures.sprint import speed_curve
     except ImportError:
         speed_curve = None
     if speed_curve is not None:

@@ -12,8 +12,8 @@ import dataclasses
 
 import numpy as np
 
-from . import longdist
-from .config import Params, Setup, field_range, get_value
+from rcmodel.inputs.config import Params, Setup, field_range, get_value
+from rcmodel.model import longdist
 
 #: Parameters varied one at a time (dotted athlete-file fields, or ``velocity_scale``).
 PARAMETERS = (
@@ -45,7 +45,7 @@ def outputs(setup: Setup, params: Params, *, sprint_model=True) -> dict:
     sx, sy = (v / 1000 for v in setup.seat.shoulder_mm)
     out = {"v_max_m_s": float(longdist.max_speed(setup, params, sx, sy).v_max_m_s)}
     if sprint_model:
-        from . import sprint
+        from rcmodel.model import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
         out["t_100m_s"] = float(sprint.simulate(setup, params, px, py).summary["t_100m_s"])
@@ -84,7 +84,7 @@ def one_at_a_time(setup: Setup | None = None, params: Params | None = None, *, s
 def monte_carlo_speed_curves(setup: Setup | None = None, params: Params | None = None, *, n=60,
                              seed=1, time_grid_s=None):
     """Speed against time for ``n`` draws of :data:`SPREADS`; returns (time_s, curves (n, t))."""
-    from . import sprint
+    from rcmodel.model import sprint
 
     setup = setup if setup is not None else Setup.from_yaml()
     params = params if params is not None else Params.load()

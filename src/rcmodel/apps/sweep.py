@@ -1,7 +1,7 @@
 """Batch reruns: one papermill report per athlete file, and parameter sweeps over athlete fields.
 
 ``rcmodel sweep FILE... --out DIR`` (contract in DESIGN.md) runs the report template
-``book/templates/athlete_report.ipynb`` once per athlete file and writes, per athlete,
+``rcmodel/report/athlete_report.ipynb`` once per athlete file and writes, per athlete,
 
 * ``DIR/<slug>.ipynb`` -- the executed report (its first heading "Athlete report: <name>"),
 * ``DIR/<slug>.json`` -- the machine-readable result of that run,
@@ -58,11 +58,11 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
-from .config import InputError, Params, Setup
+from rcmodel import __version__
+from rcmodel.inputs.config import PARAMETERS_DIR, InputError, Params, Setup
 
-#: The report template (the repository's ``book/templates``; the package is installed editable).
-TEMPLATE = Path(__file__).resolve().parents[2] / "book" / "templates" / "athlete_report.ipynb"
+#: The report template, shipped inside the package (package data), so that an installed copy finds it.
+TEMPLATE = Path(__file__).resolve().parents[1] / "report" / "athlete_report.ipynb"
 #: MIME type under which the report notebook hands its result back to the sweep.
 RESULT_MIME = "application/vnd.rcmodel.result+json"
 #: Decimals kept for every float of a result file (mm to 1 um, m/s to 1 um/s, s to 1 us).
@@ -145,7 +145,7 @@ def athlete_result(setup: Setup, params: Params, *, quick: bool = False) -> dict
         (``best``); ``sprint`` -- the sprint model (see :func:`_sprint_result`), or ``None`` when
         the package has no sprint model. Floats rounded by :func:`canonical`.
     """
-    from . import longdist
+    from rcmodel.model import longdist
 
     steps = LONG_STEPS_MM[bool(quick)]
     sx, sy = (v / 1000.0 for v in setup.seat.shoulder_mm)
@@ -180,12 +180,12 @@ def _sprint_result(setup: Setup, params: Params, *, quick: bool = False) -> dict
     """The sprint part of :func:`athlete_result` (``None`` if the package has no sprint model).
 
     ``seat``: the 100 m race at the athlete file's ``seat.pelvis_mm``; ``optimum``: the
-    coarse/fine/refined pelvis search (:func:`rcmodel.sprint.optimise`, box and ``at_edge``);
+    coarse/fine/refined pelvis search (:func:`rcmodel.model.sprint.optimise`, box and ``at_edge``);
     ``best``: the race at the refined pelvis; ``wheelie``: the wheelie check of that race. A seat
     that gives no race has ``{"pelvis_mm", "error"}`` instead (one line, never NaN).
     """
     try:
-        from . import sprint
+        from rcmodel.model import sprint
     except ImportError:
         return None
     steps = SPRINT_STEPS_MM[bool(quick)]
@@ -216,9 +216,9 @@ def _sprint_result(setup: Setup, params: Params, *, quick: bool = False) -> dict
 
 
 def _wheelie_result(setup: Setup, params: Params, race) -> dict | None:
-    """:func:`rcmodel.wheelie.check_race` of a race (``None`` without a race or a wheelie model)."""
+    """:func:`rcmodel.model.wheelie.check_race` of a race (``None`` without a race or a wheelie model)."""
     try:
-        from . import wheelie
+        from rcmodel.model import wheelie
     except ImportError:
         return None
     if isinstance(race, str):
@@ -764,7 +764,7 @@ def run_report(job: Job, out_dir: Path, *, params_arg: str | None, quick: bool,
     parameters = {"athlete_file": _relpath(job.file, cwd), "params": params_arg or "literature",
                   "quick": bool(quick)}
     if params_arg and Path(params_arg).exists() and not (
-            Path(__file__).parent / "data" / "parameters" / f"{params_arg}.yaml").exists():
+            PARAMETERS_DIR / f"{params_arg}.yaml").exists():
         parameters["params"] = _relpath(params_arg, cwd)
     parameters = {k: v for k, v in parameters.items() if k in declared}
     nb = pm.execute_notebook(

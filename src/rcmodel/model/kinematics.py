@@ -261,7 +261,7 @@ def contact_runs(alpha_deg, reachable) -> list[list[float]]:
 
 def for_setup(setup, shoulder_x_m, shoulder_y_m, *, beta_rad=None, inc_form="atan2",
               dtype=np.float64, alpha_rad=ALPHA_RAD) -> ArmKinematics:
-    """:func:`arm` with lengths and limits taken from a :class:`rcmodel.config.Setup`.
+    """:func:`arm` with lengths and limits taken from a :class:`rcmodel.inputs.config.Setup`.
 
     ``beta_rad`` defaults to the seat's torso angle (the long-distance model's fixed trunk).
     """

@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import kinematics, longdist
-from .config import PARAMETERS_DIR, InputError, Params, Setup, get_value
+from rcmodel.inputs.config import PARAMETERS_DIR, InputError, Params, Setup, get_value
+from rcmodel.model import kinematics, longdist
 
 # --------------------------------------------------------------------------------------------
 # The paper's numbers (Loiseau et al. 2022, sec. 3)
@@ -57,7 +57,7 @@ def _v_at_paper_optimum(setup, params):
 
 
 def _sprint_summary(setup, params, pelvis_mm):
-    from . import sprint
+    from rcmodel.model import sprint
 
     return sprint.simulate(setup, params, pelvis_mm[0] / 1000, pelvis_mm[1] / 1000).summary
 
@@ -67,7 +67,7 @@ def _sprint_t_start(setup, params):
 
 
 def _sprint_t_optimum(setup, params):
-    from . import sprint
+    from rcmodel.model import sprint
 
     return float(sprint.optimise(setup, params).refined["t_100m_s"])
 
@@ -213,9 +213,9 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
 
 def write(cal: Calibration, path: Path = PARAMETERS_DIR / "calibrated.yaml") -> Path:
     """Write the calibrated parameter set atomically (YAML, with provenance)."""
-    from .cli import write_atomic
+    from rcmodel.apps.cli import write_atomic
 
-    header = ("# Written by `rcmodel calibrate` (rcmodel.calibrate.fit): do not edit by hand.\n"
+    header = ("# Written by `rcmodel calibrate` (rcmodel.studies.calibrate.fit): do not edit by hand.\n"
               "# provenance holds the targets, the fitted values, the residuals and the command.\n")
     text = header + yaml.safe_dump(cal.params.to_dict(), sort_keys=False, allow_unicode=True)
     write_atomic(path, text)
@@ -271,7 +271,7 @@ def model_numbers(setup: Setup, params: Params, *, sprint_model=True, long_steps
     out["contact_start_deg"] = runs[0][0] if runs else float("nan")
     out["contact_end_deg"] = runs[-1][1] if runs else float("nan")
     if sprint_model:
-        from . import sprint
+        from rcmodel.model import sprint
 
         start = _sprint_summary(s, params, PAPER_START_PELVIS_MM)
         out["sprint_start_t_100m_s"] = float(start["t_100m_s"])

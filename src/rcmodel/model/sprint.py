@@ -14,7 +14,7 @@ Energy (DESIGN.md): the speed is constant within a cycle (paper sec. 2.2) and
 .. math:: \\tfrac12 m v_{k+1}^2 = \\tfrac12 m v_k^2 + W(v_k) - E_n(v_k),\\qquad v_0 = 0,
 
 with m = ``setup.total_mass_kg`` (athlete + chair), W the energy one push cycle gives at the speed
-(:mod:`rcmodel.cycle`) and E_n(v) = (F_rr + F_a) pi D_wheel (:mod:`rcmodel.resistance`). Summed
+(:mod:`rcmodel.model.cycle`) and E_n(v) = (F_rr + F_a) pi D_wheel (:mod:`rcmodel.model.resistance`). Summed
 over the cycles, sum_k (W_k - E_n,k) = 1/2 m v_N^2 exactly.
 
 Start rule (``params.start_rule``; the paper gives only "speed constant during one cycle"):
@@ -68,7 +68,7 @@ and beta are the same floats as evaluating every beta at every step.
 A seat where the hand cannot hold the rim at any beta, where the push from rest cannot overcome
 rolling resistance, or where the chair stops later, gives reason ``no_reach``, ``too_weak`` or
 ``stalled`` (and an infinite time) in :func:`simulate_many`; :func:`simulate` raises
-:class:`rcmodel.config.InputError` with a one-line message.
+:class:`rcmodel.inputs.config.InputError` with a one-line message.
 """
 
 from __future__ import annotations
@@ -78,11 +78,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import chunks, cycle, kinematics, search, strength
-from .config import InputError
-from .kinematics import STEP_RAD
-from .reference import race_data as reference_data  # noqa: F401  (rcmodel.sprint.reference_data)
-from .resistance import energy_needed_coefficients
+from rcmodel import chunks
+from rcmodel.inputs.config import InputError
+from rcmodel.inputs.reference import race_data as reference_data  # noqa: F401  (rcmodel.model.sprint.reference_data)
+from rcmodel.model import cycle, kinematics, search, strength
+from rcmodel.model.kinematics import STEP_RAD
+from rcmodel.model.resistance import energy_needed_coefficients
 
 REASONS = {"": "ok",
            "no_reach": "the hand cannot hold the rim at any alpha for any torso angle",
@@ -145,7 +146,7 @@ def _rules(params, torso_rule, start_rule):
 class _Rows:
     """Cycle terms of the (pelvis, beta) rows of one block, packed for repeated W(v).
 
-    ``parts`` are :class:`rcmodel.cycle.CycleTerms` of consecutive pelvis sub-blocks, each of
+    ``parts`` are :class:`rcmodel.model.cycle.CycleTerms` of consecutive pelvis sub-blocks, each of
     shape (pelvis, beta). Separable models: (R, K) arrays ``A`` (amp), ``BS`` (b s) and ``CS``
     (c s) over the entries (alpha step x joint) where some row of the sub-block does work, zero
     padded, so W(v) = sum A max(0, (1 + BS v) / (1 + CS v)) row by row.
@@ -270,7 +271,7 @@ class _StepRule:
     cycle evaluates every group's previous best entry, then only the entries whose bound ``U``
     (Delta W at an earlier, lower speed) reaches that value; a position whose speed fell has all
     its entries evaluated. Delta W uses the float64 operations of
-    :func:`rcmodel.cycle.joint_work` (float32 terms widen exactly), ties go to the lowest beta as
+    :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly), ties go to the lowest beta as
     with ``np.argmax``, and the maxima are summed over a dense (pelvis, alpha) array, so W and beta
     are the same floats as :meth:`_brute`, the plain search used for the other models.
     ``evaluations`` counts the Delta W entries computed.
@@ -339,7 +340,7 @@ class _StepRule:
 
     def _delta_w(self, e, v, c=None):
         """Delta W of entries ``e`` (coefficients ``c``) at speeds ``v``, float64 as in
-        :func:`rcmodel.cycle.joint_work` (float32 terms widen exactly)."""
+        :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly)."""
         if c is None:
             c = self.C.take(e, axis=1).astype(float, copy=False)
         x = c[0:2] * v
@@ -546,7 +547,7 @@ def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, to
     Parameters
     ----------
     setup, params : Setup, Params
-        Athlete file and parameter set (:func:`rcmodel.config.load`).
+        Athlete file and parameter set (:func:`rcmodel.inputs.config.load`).
     pelvis_x_m, pelvis_y_m : array_like
         Pelvis relative to the rear-wheel centre [m] (X backwards, as in the Annex).
     distance_m : float
@@ -649,7 +650,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     ``cycle_fraction``
         share of the cycle inside the race (1 except the last).
 
-    Raises :class:`rcmodel.config.InputError` when the seat gives no race (module docstring).
+    Raises :class:`rcmodel.inputs.config.InputError` when the seat gives no race (module docstring).
     """
     import pandas as pd
 
@@ -763,7 +764,7 @@ def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
     A ``steps_mm[0]`` grid over the box (:data:`SEARCH_BOX_MM` by default: it contains the paper's
     first position (100, 50) and its optimum (386, 386) mm), a ``steps_mm[1]`` grid over +-1 coarse
     step around the coarse best, then Nelder-Mead from the fine best, kept inside the box
-    (:func:`rcmodel.search.coarse_to_fine`). The grids run in float32 (:func:`simulate_many`),
+    (:func:`rcmodel.model.search.coarse_to_fine`). The grids run in float32 (:func:`simulate_many`),
     the refinement and the reported times in float64. ``at_edge`` says whether the best lies on
     the box's boundary (then the unconstrained optimum is outside it).
     """

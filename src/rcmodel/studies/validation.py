@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import kinematics, longdist
-from .config import Params, Setup
-from .reference import REFERENCE_DIR, race_data  # noqa: F401  (validation.race_data)
+from rcmodel.inputs.config import Params, Setup
+from rcmodel.inputs.reference import REFERENCE_DIR, race_data  # noqa: F401  (validation.race_data)
+from rcmodel.model import kinematics, longdist
 
 
 def push_kinematics() -> pd.DataFrame:
@@ -58,7 +58,7 @@ def table(setup: Setup | None = None, params: Params | None = None, *, sprint_mo
                      "model": cruise["v_max_m_s"], "measured": mean, "measured_low": np.nan,
                      "measured_high": np.nan, "unit": "m/s", "source": r["source"]})
     if sprint_model:
-        from . import sprint
+        from rcmodel.model import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
         seat = sprint.simulate(setup, params, px, py).summary

@@ -10,7 +10,7 @@ Two solvers:
     safeguarded Newton on g(v) = W(v) - E_n(v), vectorised over positions: the bracket
     [0, v_hi], v_hi = sqrt((W(0) - e0) / e2) (E_n(v_hi) = W(0) >= W(v_hi)), shrinks every step and a
     Newton step that leaves it is replaced by bisection. W and dW/dv come out of one pass over the
-    precomputed terms (:func:`rcmodel.cycle.work_and_slope`); converged positions drop out.
+    precomputed terms (:func:`rcmodel.model.cycle.work_and_slope`); converged positions drop out.
 ``incremental``
     the paper's algorithm: start at rest and raise v by ``step_m_s`` while W(v) > E_n(v); the
     answer is the first speed where W <= E_n, so the root lies within one step below it.
@@ -25,10 +25,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import cycle, kinematics, search, strength
-from .chunks import map_chunks
-from .resistance import energy_needed_coefficients
-from .search import grid_mm  # noqa: F401  (re-exported: longdist.grid_mm)
+from rcmodel.chunks import map_chunks
+from rcmodel.model import cycle, kinematics, search, strength
+from rcmodel.model.resistance import energy_needed_coefficients
+from rcmodel.model.search import grid_mm  # noqa: F401  (re-exported: longdist.grid_mm)
 
 REASONS = {"": "ok", "no_reach": "the hand cannot hold the rim at any alpha",
            "too_weak": "the isometric push cannot overcome rolling resistance"}
@@ -163,7 +163,7 @@ def max_speed(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step
     Parameters
     ----------
     setup, params : Setup, Params
-        Athlete file and parameter set (:func:`rcmodel.config.load`).
+        Athlete file and parameter set (:func:`rcmodel.inputs.config.load`).
     shoulder_x_m, shoulder_y_m : array_like
         Shoulder centre relative to the rear-wheel centre [m].
     method : {"exact", "incremental"}
@@ -287,7 +287,7 @@ def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
              steps_mm=(20.0, 2.0), refine=True) -> Optimum:
     """The paper's coarse-to-fine search of the shoulder, then a continuous refinement.
 
-    See :func:`rcmodel.search.coarse_to_fine`.
+    See :func:`rcmodel.model.search.coarse_to_fine`.
     """
     def objective(xx_mm, yy_mm):
         return max_speed(setup, params, xx_mm / 1000, yy_mm / 1000).v_max_m_s

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import InputError, Setup, load
+from rcmodel.inputs.config import InputError, Setup, load
 
 
 class _Parser(argparse.ArgumentParser):
@@ -142,7 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="unknowns (default: athlete.strength_scale velocity_scale "
                         "environment.drag_area_m2 environment.rolling_coefficient)")
     p.add_argument("--variant", metavar="NAME", default=None,
-                   help="start from a named variant of the parameter set (rcmodel.variants)")
+                   help="start from a named variant of the parameter set (rcmodel.studies.variants)")
     p.add_argument("--out", metavar="FILE", default=None,
                    help="output parameter file (default: data/parameters/calibrated.yaml)")
     p.add_argument("--json", action="store_true")
@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=_number("--timeout", 1, 86400, "s"), default=600.0,
                    help="per-cell execution timeout of a report [s] (default 600)")
     p.add_argument("--template", metavar="NOTEBOOK", default=None,
-                   help="report template (default: book/templates/athlete_report.ipynb)")
+                   help="report template (default: the athlete report shipped in rcmodel/report)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("sprint", help="sprint model: a race from rest at a pelvis, or the optimum")
@@ -186,7 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_kinematics(args) -> int:
-    from . import kinematics
+    from rcmodel.model import kinematics
 
     setup, params = load(args.athlete, args.params)
     x, y = (v / 1000 for v in args.shoulder_mm)
@@ -206,7 +206,7 @@ def cmd_kinematics(args) -> int:
 
 
 def cmd_cycle(args) -> int:
-    from . import cycle
+    from rcmodel.model import cycle
 
     setup, params = load(args.athlete, args.params)
     x, y = (v / 1000 for v in args.shoulder_mm)
@@ -225,7 +225,7 @@ def cmd_cycle(args) -> int:
 
 
 def cmd_long(args) -> int:
-    from . import longdist
+    from rcmodel.model import longdist
 
     setup, params = load(args.athlete, args.params)
     if args.optimise:
@@ -247,7 +247,7 @@ def cmd_long(args) -> int:
 
 
 def cmd_map(args) -> int:
-    from . import longdist
+    from rcmodel.model import longdist
 
     setup, params = load(args.athlete, args.params)
     for name, (a, b) in (("--x-mm", args.x_mm), ("--y-mm", args.y_mm)):
@@ -264,12 +264,12 @@ def cmd_map(args) -> int:
 
 
 def cmd_calibrate(args) -> int:
-    from . import calibrate
-    from .config import PARAMETERS_DIR
+    from rcmodel.inputs.config import PARAMETERS_DIR
+    from rcmodel.studies import calibrate
 
     setup, params = load(args.athlete, args.params)
     if args.variant:
-        from . import variants
+        from rcmodel.studies import variants
 
         if args.variant not in variants.VARIANTS:
             raise InputError(f"--variant {args.variant!r}: allowed {', '.join(variants.VARIANTS)}")
@@ -292,7 +292,7 @@ def cmd_calibrate(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from . import calibrate
+    from rcmodel.studies import calibrate
 
     table = calibrate.reproduction_table(Setup.from_yaml(args.athlete) if args.athlete else None)
     rows = []
@@ -309,13 +309,13 @@ def cmd_reproduce(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from . import sweep
+    from rcmodel.apps import sweep
 
     return sweep.main(args)
 
 
 def cmd_sprint(args) -> int:
-    from . import sprint, wheelie
+    from rcmodel.model import sprint, wheelie
 
     setup, params = load(args.athlete, args.params)
     extra = {}

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import DATA_DIR, InputError
+from rcmodel.inputs.config import DATA_DIR, InputError
 
 REFERENCE_DIR = DATA_DIR / "reference"
 RACE_DATA = REFERENCE_DIR / "race_data.csv"

@@ -23,7 +23,7 @@ from typing import Any
 
 import yaml
 
-DATA_DIR = Path(__file__).resolve().parent / "data"
+DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 ATHLETES_DIR = DATA_DIR / "athletes"
 PARAMETERS_DIR = DATA_DIR / "parameters"
 DEFAULT_ATHLETE = ATHLETES_DIR / "paper.yaml"
@@ -406,7 +406,7 @@ def get_value(setup: Setup, params: Params, name: str) -> float:
         raise InputError(f"unknown field '{name}'")
     value = getattr(getattr(setup, section), field_name)
     if isinstance(value, str):
-        from .resistance import drag_area
+        from rcmodel.model.resistance import drag_area
 
         return drag_area(setup)
     return float(value)
