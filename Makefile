@@ -3,15 +3,24 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+SITE   := _build/html
+# pytest with its exit 5 (no test collected) reported as the failure it is here
+PYTEST = $(BIN)/python -m pytest -p no:cacheprovider
+define run_pytest
+	@$(PYTEST) $(1) || { rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests (exit 5): that is a failure here" >&2; fi; \
+	  exit $$rc; }
+endef
 
-.PHONY: help install test lint pytest nbtest site-test book book-only live sweep bench clean
+.PHONY: help install test lint unit slow pytest nbtest site-test book book-only book-build live \
+	sweep bench clean
 
 help:
-	@echo "make book   - set up .venv, build the book on the paper's dataset (_build/html)"
-	@echo "make test   - set up .venv, run ruff and the whole test suite"
+	@echo "make book   - set up .venv, rerun the athlete reports, build the book (_build/html)"
+	@echo "make test   - set up .venv, run the linters and the whole test suite (what CI runs)"
 	@echo "make live   - serve the interactive page with Voila on http://127.0.0.1:8866"
 	@echo "make sweep  - rerun the athlete report for every file in data/athletes/"
-	@echo "make bench  - run the benchmarks in benchmarks/"
+	@echo "make bench  - run the benchmarks in benchmarks/ (each prints its ratios, exits 1 on a miss)"
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -22,48 +31,63 @@ $(STAMP): requirements.txt pyproject.toml
 
 install: $(STAMP)
 
+# make test: linters, unit tests (<= 60 s), the slow group, then the book built once (the sweep
+# once if its reports are missing, every notebook executed once through jupyter-cache) and
+# tested as it will be published: the executed notebooks' outputs, then the site in a browser.
+test: lint unit slow site-test
+
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks book
+	$(BIN)/actionlint .github/workflows/*.yml
 
-pytest: $(STAMP)
-	@$(BIN)/python -m pytest -m "not browser" || { rc=$$?; \
-	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests (exit 5): that is a failure here" >&2; fi; \
-	  exit $$rc; }
+unit: $(STAMP)
+	$(call run_pytest,-m "not slow and not book and not browser")
 
-# every book notebook executes under nbval (cells tagged nbval-check-output compare outputs)
-nbtest: $(STAMP)
-	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book/*.ipynb
+slow: $(STAMP)
+	$(call run_pytest,-m "slow and not book and not browser")
 
-# the browser tests need the built site
-test: lint pytest nbtest site-test
+pytest: unit slow
+
+# the notebooks' output checks read the executed copies of the book build (no second execution)
+nbtest: book-only
+	$(call run_pytest,-m book tests/test_notebooks.py)
 
 site-test: book-only
-	$(BIN)/python -m pytest -m browser tests
+	$(call run_pytest,-m "book or browser")
 
+# book/_ext/nbcache.py first clears the notebook cache (and the athlete reports) when src/,
+# data/ or the pinned stack changed: jupyter-cache itself hashes only the code cells.
 book: $(STAMP)
 	@start=$$(date +%s); \
+	$(BIN)/python book/_ext/nbcache.py clear-stale && \
 	$(MAKE) --no-print-directory sweep && \
-	$(MAKE) --no-print-directory book-only && \
-	echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/_build/html/index.html"
+	$(MAKE) --no-print-directory book-build && \
+	echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/$(SITE)/index.html"
 
-book-only: $(STAMP) book/athletes/index.md
-	$(BIN)/jupyter-book build . -W --keep-going
-	$(BIN)/python book/_ext/check_site.py _build/html
+# The athlete reports (git-ignored) are made only when they are missing or out of date.
+book-only: $(STAMP)
+	$(BIN)/python book/_ext/nbcache.py clear-stale
+	@test -f book/athletes/index.md || $(MAKE) --no-print-directory sweep
+	@$(MAKE) --no-print-directory book-build
 
-# The athlete reports (git-ignored): book-only runs the sweep only when they were never made.
+# --all re-reads every page (cheap: unchanged notebooks come from the cache), so no page is left
+# from an earlier build; materialise puts the cached outputs into _build/jupyter_execute.
+book-build: $(STAMP)
+	$(BIN)/jupyter-book build . --all -W --keep-going
+	$(BIN)/python book/_ext/nbcache.py materialise
+	$(BIN)/python book/_ext/check_site.py $(SITE)
+
 sweep: $(STAMP)
 	$(BIN)/rcmodel sweep data/athletes/paper.yaml --out book/athletes --jobs 2 \
 	  --grid chair.pushrim_diameter_mm=330:410:20 --grid athlete.body_mass_kg=55,65
 	$(BIN)/rcmodel sweep data/athletes/*.yaml --out book/athletes --jobs 2
 
-book/athletes/index.md:
-	$(MAKE) --no-print-directory sweep
-
 live: $(STAMP)
 	$(BIN)/voila book/interactive.ipynb --port=8866 --Voila.ip=127.0.0.1 --no-browser
 
 bench: $(STAMP)
-	for b in benchmarks/bench_*.py; do $(BIN)/python $$b || exit 1; done
+	@fail=0; for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || fail=1; done; \
+	exit $$fail
 
 clean:
 	rm -rf _build .pytest_cache .ruff_cache

@@ -9,7 +9,10 @@ chapters:
   - file: book/energy_map
   - file: book/sprint
   - file: book/reproduction
+  - file: book/beyond
+  - file: book/seat
   - file: book/sensitivity
+  - file: book/validation
   - file: book/athletes/index
     sections:
       - glob: book/athletes/*

@@ -1,22 +1,37 @@
 """Benchmark: the long-distance v_max map over the paper's 2 mm grid.
 
 Map: X -100..200 mm, Y 200..500 mm at 2 mm (22,801 shoulder positions x 360 alpha), solved exactly
-(`rcmodel.model.longdist.max_speed`, float32 terms, threads). Reference, in the same process: a
-paper-style scalar loop (pure Python: for each position raise v by 0.01 m/s while W(v) > E_n(v),
-recomputing the 360 points at every speed, joint speeds from a second point on the rim) timed on a
-sample of positions and scaled to the whole grid.
+(`rcmodel.model.longdist.max_speed`: lean float32 terms of `rcmodel.model.speedroot`, threads).
+References, in the same process:
 
-Targets (issue "Long-distance model"): map <= 1.0 s wall on this 2-core machine, >= 1000x faster
-than the scalar loop, peak memory <= 2 GB. Prints the figures; exits 1 if a target is missed.
+* a paper-style scalar loop (pure Python: for each position raise v by 0.01 m/s while
+  W(v) > E_n(v), recomputing the 360 points at every speed, joint speeds from a second point on
+  the rim) timed on a sample of positions and scaled to the whole grid;
+* a plain float64 vectorised bisection (40 halvings of [0, 15] m/s, `cycle.terms` + `cycle.work`)
+  over the whole grid.
+
+The whole ``rcmodel map`` command (a new process: start-up, imports, the map with W at 8.88 m/s
+from the same terms, the CSV written) is timed on the same grid (median of 3 runs) against that
+bisection, and its v_max column is checked against it.
+
+Targets: map <= 1.0 s wall on this 2-core machine, >= 1000x faster than the scalar loop, peak
+memory <= 2 GB (issue "Long-distance model"); the whole ``rcmodel map`` process >= 15x faster than
+the bisection, with the same v_max to 1e-4 m/s (issue "Fast where users wait", item 1). Prints
+the figures (with the load average, since the machine is shared); exits 1 if a target is missed.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import resource
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
+from pathlib import Path
 
 import numpy as np
 
@@ -92,7 +107,37 @@ def bisection_map(setup, params, x_m, y_m, halvings=40):
     return out.reshape(x_m.shape)
 
 
+#: The whole ``rcmodel map`` process against the float64 bisection over the same grid.
+CLI_RATIO_TARGET = 15.0
+CLI_AGREE_M_S = 1e-4
+
+
+def rcmodel_command() -> list[str]:
+    """The installed ``rcmodel`` script beside this interpreter, else ``python -m``."""
+    script = Path(sys.executable).with_name("rcmodel")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "rcmodel.apps.cli"]
+
+
+def time_cli_map(runs=3):
+    """(wall times [s], CPU times [s], v_max (ny, nx) from the CSV) of ``rcmodel map`` runs."""
+    walls, cpus = [], []
+    with tempfile.TemporaryDirectory(prefix="bench_map.") as tmp:
+        out = Path(tmp) / "map.csv"
+        cmd = [*rcmodel_command(), "map", "--x-mm", "-100", "200", "--y-mm", "200", "500",
+               "--step-mm", "2", "--csv", str(out)]
+        for _ in range(runs):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run(cmd, check=True)
+            walls.append(time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        data = np.loadtxt(out, delimiter=",", skiprows=1)
+    return walls, cpus, data[:, 2].reshape(151, 151)
+
+
 def main() -> int:
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     setup, params = load()
     xs, ys = grid_mm(-100, 200, 2), grid_mm(200, 500, 2)
     yy, xx = np.meshgrid(ys, xs, indexing="ij")
@@ -120,10 +165,14 @@ def main() -> int:
     agree = bool(np.all((np.array(ref) - got >= -2e-3) & (np.array(ref) - got <= 0.01 + 2e-3)))
 
     # a plain vectorised bisection over the whole grid (float64, 40 halvings of [0, 15] m/s)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     bis = bisection_map(setup, params, xx / 1000, yy / 1000)
-    t_bis = time.perf_counter() - t0
+    t_bis, c_bis = time.perf_counter() - t0, time.process_time() - c0
     bis_agree = float(np.max(np.abs(bis - res.v_max_m_s)))
+    cli_walls, cli_cpus, cli_v = time_cli_map()
+    t_cli = statistics.median(cli_walls)
+    cli_ratio = t_bis / t_cli
+    cli_agree = float(np.max(np.abs(bis - cli_v)))
 
     ratio = t_scalar / t_map
     print(f"map: {n} positions x 360 alpha in {t_map:.3f} s (best of 3; runs {times})")
@@ -131,12 +180,20 @@ def main() -> int:
           f"positions); speed-up {ratio:.0f}x")
     print(f"vectorised bisection (float64, 40 halvings): {t_bis:.2f} s; exact solver is "
           f"{t_bis / t_map:.1f}x faster; max difference {bis_agree:.1e} m/s")
+    print(f"rcmodel map (whole process, CSV with W at 8.88 m/s): {t_cli:.2f} s (median of "
+          f"{len(cli_walls)}: {', '.join(f'{w:.2f}' for w in cli_walls)}); the bisection takes "
+          f"{cli_ratio:.1f}x as long (target >= {CLI_RATIO_TARGET:g}x); max |v_max - bisection| "
+          f"{cli_agree:.1e} m/s (target <= {CLI_AGREE_M_S:g})")
+    print(f"  CPU time (for a loaded machine): rcmodel map {statistics.median(cli_cpus):.2f} s "
+          f"(both cores), bisection {c_bis:.2f} s (one core): "
+          f"{c_bis / statistics.median(cli_cpus):.1f}x")
     print(f"peak traced memory {peak / 2**20:.0f} MiB; max RSS {rss_mb:.0f} MiB")
     print(f"scalar loop agrees with the exact solver within its 0.01 m/s step: {agree}")
     best = np.unravel_index(np.argmax(res.v_max_m_s), res.v_max_m_s.shape)
     print(f"best of the map: X {xs[best[1]]:.0f} mm, Y {ys[best[0]]:.0f} mm, "
           f"v_max {res.v_max_m_s[best]:.3f} m/s")
     ok = t_map <= 1.0 and ratio >= 1000 and peak <= 2 * 2**30 and agree and bis_agree < 1e-3
+    ok = ok and cli_ratio >= CLI_RATIO_TARGET and cli_agree <= CLI_AGREE_M_S
     print("targets met" if ok else "TARGET MISSED")
     return 0 if ok else 1
 

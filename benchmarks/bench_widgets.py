@@ -4,7 +4,7 @@
 mode (pelvis, anthropometry, mass, resistance), each a fresh value. For each change the model part
 of the callback (``App.compute``: validated ``Setup.replace`` copy, v_max and the cycle at v_max, or
 the 100 m race) is timed; so is the whole ``App.update`` (model + Plotly figure building + pushing
-the figures into the ``FigureWidget`` s, no browser attached), for information.
+the figures into their output widgets, no browser attached), for information.
 
 Reference ("naive path"): the same long-distance changes with the paper's incremental speed search
 (``longdist.max_speed(method="incremental", step_m_s=0.01)``) instead of the exact root.
@@ -105,7 +105,7 @@ def main() -> int:
     print("Live app, model time per slider change (App.compute), target <= 100 ms:")
     print(f"  long distance : {_fmt(long_model)}")
     print(f"  sprint (100 m): {_fmt(sprint_model)}")
-    print("Whole callback (model + Plotly figures + FigureWidget update, no browser):")
+    print("Whole callback (model + Plotly figures + figure output update, no browser):")
     print(f"  long distance : {_fmt(long_update)}")
     print(f"  sprint (100 m): {_fmt(sprint_update)}")
     ratio = statistics.median(naive) / statistics.median(long_model)

@@ -99,6 +99,7 @@ def test_calibrated_sprint_at_the_paper_first_pelvis(calibrated):
     assert t == pytest.approx(PAPER_T_START, rel=0.02)
 
 
+@pytest.mark.slow
 def test_calibrated_sprint_at_its_own_optimum(calibrated):
     from rcmodel.model import sprint
 
@@ -118,6 +119,7 @@ def test_good_region_of_a_synthetic_map():
     assert calibrate.good_region(M) == (10.0, 20.0, 100.0, 110.0)
 
 
+@pytest.mark.slow
 def test_reproduce_json_rows(capsys):
     assert cli.main(["reproduce", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)

@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from rcmodel.apps import cli
-from rcmodel.inputs.config import DEFAULT_ATHLETE, InputError, Params, Setup
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import DEFAULT_ATHLETE, Params, Setup
 
 
 def test_paper_dataset_matches_paper_sec_2_3():

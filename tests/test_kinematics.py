@@ -70,7 +70,7 @@ def test_forward_kinematics_lands_on_the_rim(x, y, beta_deg, alpha):
 
 
 def test_reach_window_at_the_paper_optimum():
-    """Independent check (DESIGN.md): shoulder (80, 332) mm, beta 20 deg reaches alpha 65-343 deg.
+    """Independent check of the Annex: shoulder (80, 332) mm, beta 20 deg reaches alpha 65-343 deg.
 
     The paper reports contact 70-260 deg (Fig. 4): see the book's discrepancy page.
     """

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from rcmodel.apps import cli
-from rcmodel.inputs.config import InputError
+from rcmodel.errors import InputError
+from rcmodel.inputs import reference
 from rcmodel.model import cycle, kinematics, sprint
 
 D_WHEEL_M = 0.700  # paper sec. 2.3
@@ -135,6 +136,7 @@ def brute_force_step_race(setup, params, px, py, distance):
     return np.array(vs), np.array(ws), np.array(bs), elapsed
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", ["paper", "falling_speed"])
 def test_step_rule_matches_brute_force(paper, case):
     setup, params = paper
@@ -195,15 +197,16 @@ def test_time_falls_with_strength(paper):
 def test_no_propulsion_fails_clearly_and_quickly(paper):
     setup, params = paper
     t0 = time.perf_counter()
-    with pytest.raises(InputError, match="cannot hold the rim") as e:
-        sprint.simulate(setup, params, 1.5, 1.5)
-    assert "\n" not in str(e.value)
+    far = sprint.simulate(setup, params, 1.5, 1.5)         # a model outcome, not an input error
+    assert far.reason == "no_reach" and "cannot hold the rim" in far.message
+    assert "\n" not in far.message and far.to_dict() == {"pelvis_mm": [1500.0, 1500.0],
+                                                           "error": far.message}
+    assert math.isinf(far.t_s) and math.isnan(far.v_max_m_s) and far.table.empty
     weak = setup.replace(**{"athlete.strength_scale": 0.01})
-    with pytest.raises(InputError, match="cannot start"):
-        sprint.simulate(weak, params, 0.1, 0.05)
     zero = setup.replace(**{"athlete.strength_scale": 0.0})
-    with pytest.raises(InputError, match="cannot start"):
-        sprint.simulate(zero, params, 0.1, 0.05)
+    for s in (weak, zero):
+        r = sprint.simulate(s, params, 0.1, 0.05)
+        assert r.reason == "too_weak" and "cannot start" in r.message and not r.ok
     many = sprint.simulate_many(weak, params, [0.1, 1.5], [0.05, 1.5])
     assert list(many.reason) == ["too_weak", "no_reach"]
     assert np.all(np.isinf(many.t_s))
@@ -264,7 +267,7 @@ def test_search_box_holds_the_papers_positions_and_optimise_runs(paper):
 def test_cli_sprint_json_keys(capsys):
     assert cli.main(["sprint", "--pelvis-mm", "100", "50", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert {"pelvis_mm", "t_100m_s", "v_max_m_s", "cycles"} <= set(out)   # DESIGN.md contract
+    assert {"pelvis_mm", "t_100m_s", "v_max_m_s", "cycles"} <= set(out)   # the CLI contract (ARCHITECTURE.md)
     assert out["pelvis_mm"] == [100, 50]
     assert out["cycles"] == math.ceil(100 / (math.pi * D_WHEEL_M)) == 46
     assert out["t_100m_s"] > 0 and out["v_max_m_s"] > 0
@@ -287,7 +290,7 @@ def test_cli_sprint_csv_and_errors(tmp_path, capsys):
 
 
 def test_reference_data_has_sources_and_the_papers_numbers():
-    df = sprint.reference_data()
+    df = reference.race_data()
     assert df["source"].str.strip().str.len().gt(0).all()
     assert set(df["kind"]) <= {"race_time", "max_speed", "max_speed_location",
                                "split_mean_speed", "mean_speed", "distance_in_time"}
@@ -302,6 +305,7 @@ def test_reference_data_has_sources_and_the_papers_numbers():
     assert counts.max() <= 2
 
 
+@pytest.mark.slow
 def test_other_torque_models_race_the_same_way(paper, tmp_path):
     setup, params = paper
     sep = params.replace(strength_model="separable")
@@ -340,7 +344,7 @@ def test_speed_curve_figure(paper, distance):
 
     setup, params = paper
     r = sprint.simulate(setup, params, 0.1, 0.05, distance_m=distance)
-    fig = speed_curve(r, sprint.reference_data(), wheelie.check_race(setup, r))
+    fig = speed_curve(r, reference.race_data(), wheelie.check_race(setup, r))
     layout = fig.layout
     assert layout.xaxis.title.text == "time [s]" and layout.xaxis2.title.text == "distance [m]"
     assert layout.yaxis.title.text == "speed [m/s]"

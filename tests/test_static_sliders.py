@@ -109,3 +109,12 @@ def test_clicking_a_slider_step_changes_the_plotted_trace(page):
         assert after["y"] != before["y"], f"slider figure {i}: plotted data did not change"
         assert after["title"] != before["title"]
     assert not page.errors, page.errors
+
+
+def test_static_page_says_how_to_launch_the_live_app(page):
+    # the book build has no widget frontend: the app cell shows the launch note (and no widget)
+    note = page.locator(".admonition", has_text="The live app needs a Python kernel")
+    assert note.count() == 1
+    links = note.first.locator("a").evaluate_all("els => els.map(a => a.href)")
+    assert any("urlpath=voila/render/book/interactive.ipynb" in u for u in links), links
+    assert page.locator(".jupyter-widgets, .widget-slider").count() == 0

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from rcmodel.inputs.config import InputError, Params, Setup
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import Params, Setup
 from rcmodel.model import strength
 
 # literature.md 1e-2 (RBDL Gymnast set in Anderson et al. 2007 form): C4, C5 per actuator

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from rcmodel.inputs import reference
 from rcmodel.inputs.config import Params, Setup
 from rcmodel.studies import sensitivity, validation, variants
 
@@ -56,7 +57,7 @@ def test_push_frequency_is_one_push_per_wheel_revolution():
 
 
 def test_reference_files_carry_sources():
-    for df in (validation.push_kinematics(), validation.race_data()):
+    for df in (validation.push_kinematics(), reference.race_data()):
         assert df["source"].notna().all() and (df["source"].str.len() > 10).all()
     pk = validation.push_kinematics()
     assert set(pk["quantity"]) == {"contact_arc_deg", "push_frequency_hz", "relative_push_time"}

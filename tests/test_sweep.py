@@ -18,8 +18,12 @@ import nbformat
 import pytest
 import yaml
 
+from rcmodel import io
 from rcmodel.apps import sweep
-from rcmodel.inputs.config import DEFAULT_ATHLETE, InputError, Setup
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import DEFAULT_ATHLETE, Setup
+from rcmodel.report import markdown, names, notebook
+from rcmodel.studies import grid
 
 SAFE_NAME = "José / T54 sprinter"
 
@@ -81,7 +85,7 @@ def test_two_good_one_bad_gives_two_reports_one_error_line_exit_1(squad):
 def test_report_notebook_is_executed_titled_and_tidy(squad):
     nb = nbformat.read(squad["out"] / "jose-t54-sprinter.ipynb", as_version=4)
     first_md = next(c for c in nb.cells if c.cell_type == "markdown")
-    assert first_md.source.splitlines()[0] == f"# Athlete report: {SAFE_NAME}"
+    assert first_md.source.splitlines()[0] == f"# Athlete report: {markdown.md_text(SAFE_NAME)}"
     injected = [c for c in nb.cells if "injected-parameters" in c.metadata.get("tags", [])]
     assert len(injected) == 1 and "remove-input" in injected[0].metadata["tags"]
     assert nb.metadata["kernelspec"]["name"] == "python3"
@@ -100,7 +104,7 @@ def test_result_json_matches_the_notebook_and_has_no_paths(squad):
     text = (out / "jose-t54-sprinter.json").read_text(encoding="utf-8")
     result = json.loads(text)
     nb = nbformat.read(out / "jose-t54-sprinter.ipynb", as_version=4)
-    assert sweep.canonical(sweep.result_from_notebook(nb)) == result
+    assert io.canonical(notebook.result_from_notebook(nb)) == result
     assert result["athlete"] == {"name": SAFE_NAME, "file": "jose.yaml",
                                  "source": result["setup"]["source"]}
     assert result["setup"]["chair"]["pushrim_diameter_mm"] == 370
@@ -119,9 +123,9 @@ def test_summary_table_lists_every_file(squad):
     assert any(r.startswith("Bad file,bad.yaml,,failed") for r in rows)
     index = (out / "index.md").read_text(encoding="utf-8")
     assert index.startswith("# Squad summary\n")
-    assert f"[{SAFE_NAME.replace('|', '')}](jose-t54-sprinter.ipynb)" in index
+    assert f"[{markdown.md_text(SAFE_NAME)}](jose-t54-sprinter.ipynb)" in index
     assert "[Alice T53](alice-t53.ipynb)" in index
-    assert "## Failed runs" in index and "chair.mass_kg" in index
+    assert "## Failed runs" in index and "chair.mass_kg" in markdown.markdown_html(index)
 
 
 @pytest.mark.slow
@@ -139,10 +143,11 @@ def test_rerun_is_byte_identical_in_the_result_json(squad, tmp_path):
 # ---------------------------------------------------------------------------------------------
 
 def _slow_template(folder: Path) -> Path:
-    """The report template with a cell that signals it started and then hangs."""
-    nb = nbformat.read(sweep.TEMPLATE, as_version=4)
+    """The report template with a cell that signals it started (``folder/started.marker``) and hangs."""
+    nb = nbformat.read(notebook.TEMPLATE, as_version=4)
     hang = nbformat.v4.new_code_cell(
-        "import pathlib, time\npathlib.Path('started.marker').write_text('1')\ntime.sleep(120)")
+        f"import pathlib, time\npathlib.Path({str(folder / 'started.marker')!r}).write_text('1')\n"
+        "time.sleep(120)")
     nb.cells.insert(len(nb.cells) - 1, hang)
     path = folder / "slow_report.ipynb"
     nbformat.write(nb, path)
@@ -185,8 +190,8 @@ def test_failing_run_is_one_line_and_keeps_the_previous_report(squad, tmp_path):
     run = rcmodel("sweep", "jose.yaml", "--out", out, "--quick", cwd=tmp_path)
     assert run.returncode == 1
     lines = [ln for ln in run.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("rcmodel sweep: error: jose.yaml: report failed")
-    assert "missing.csv" in lines[0]
+    assert len(lines) == 1 and lines[0].startswith("rcmodel sweep: error: jose.yaml: ")
+    assert "missing.csv" in lines[0] and "strength table" in lines[0]
     for name in ("jose-t54-sprinter.ipynb", "jose-t54-sprinter.json"):
         assert (out / name).read_bytes() == squad["snapshot"][name]
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
@@ -197,7 +202,7 @@ def test_commit_files_writes_nothing_when_one_write_fails(tmp_path):
     good = tmp_path / "a.json"
     good.write_text("old\n")
     with pytest.raises(OSError):
-        sweep.commit_files({good: "new\n", tmp_path / "missing" / "b.json": "x"})
+        io.commit_files({good: "new\n", tmp_path / "missing" / "b.json": "x"})
     assert good.read_text() == "old\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json"]
 
@@ -215,11 +220,11 @@ def test_commit_files_writes_nothing_when_one_write_fails(tmp_path):
     ("李", "athlete"),
 ])
 def test_slugify_gives_safe_ascii_names(name, slug):
-    assert sweep.slugify(name) == slug
+    assert names.slugify(name) == slug
 
 
 def test_unique_slugs_number_repeats():
-    assert sweep.unique_slugs(["A b", "a-b", "A/B", "c"]) == ["a-b", "a-b-2", "a-b-3", "c"]
+    assert names.unique_slugs(["A b", "a-b", "A/B", "c"]) == ["a-b", "a-b-2", "a-b-3", "c"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -227,9 +232,9 @@ def test_unique_slugs_number_repeats():
 # ---------------------------------------------------------------------------------------------
 
 def test_parse_grid_inclusive_range_and_list():
-    g = sweep.parse_grid("chair.pushrim_diameter_mm=330:410:20")
+    g = grid.parse_grid("chair.pushrim_diameter_mm=330:410:20")
     assert g.values == (330, 350, 370, 390, 410) and g.label == "chair.pushrim_diameter_mm"
-    assert sweep.parse_grid("seat.shoulder_mm[1]=300,320").label == "seat.shoulder_mm[1]"
+    assert grid.parse_grid("seat.shoulder_mm[1]=300,320").label == "seat.shoulder_mm[1]"
 
 
 @pytest.mark.parametrize("spec, words", [
@@ -242,7 +247,7 @@ def test_parse_grid_inclusive_range_and_list():
 def test_bad_grid_is_one_line_error(spec, words):
     setup = Setup.from_yaml()
     with pytest.raises(InputError) as err:
-        sweep.grid_points(setup, [sweep.parse_grid(spec)])
+        grid.grid_points(setup, [grid.parse_grid(spec)])
     msg = str(err.value)
     assert "\n" not in msg and all(w in msg for w in words), msg
 
@@ -294,8 +299,8 @@ def test_example_athletes_validate_and_say_where_their_numbers_come_from(path):
 def test_there_are_at_least_three_example_athletes_besides_the_paper():
     stems = {p.stem for p in DEFAULT_ATHLETE.parent.glob("*.yaml")}
     assert "paper" in stems and len(stems - {"paper"}) >= 3
-    names = [Setup.from_yaml(p).name for p in DEFAULT_ATHLETE.parent.glob("*.yaml")]
-    assert len(set(sweep.unique_slugs(names))) == len(names)
+    athletes = [Setup.from_yaml(p).name for p in DEFAULT_ATHLETE.parent.glob("*.yaml")]
+    assert len(set(names.unique_slugs(athletes))) == len(athletes)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -305,7 +310,7 @@ def test_there_are_at_least_three_example_athletes_besides_the_paper():
 def test_canonical_rounds_and_cleans():
     import numpy as np
 
-    got = sweep.canonical({"a": np.float64(1.23456789), "b": -0.0, "c": float("nan"),
+    got = io.canonical({"a": np.float64(1.23456789), "b": -0.0, "c": float("nan"),
                            "d": (1, np.int64(2)), "e": np.array([0.1 + 0.2]), "f": np.bool_(True)})
     assert got == {"a": 1.234568, "b": 0.0, "c": None, "d": [1, 2], "e": [0.3], "f": True}
-    assert sweep.result_json({"b": 1, "a": 2.0}) == '{\n  "a": 2.0,\n  "b": 1\n}\n'
+    assert io.canonical_json({"b": 1, "a": 2.0}) == '{\n  "a": 2.0,\n  "b": 1\n}\n'

@@ -5,10 +5,12 @@ Run with ``.venv/bin/python -m pytest -m browser tests/test_voila.py``. Voilà i
 through Playwright (no browser is downloaded). The only request off 127.0.0.1 allowed is Voilà's
 Font Awesome CSS from a CDN, which the app does not need (it fails offline, harmlessly).
 
-The test focuses the first slider's handle (arm length), presses ArrowRight three times (3 x 5 mm)
-and asserts that the readout shows the v_max the model computes for that arm length and that both
-drawn figures changed; then it switches to sprint mode and waits for the model's 100 m time and
-the speed curve (with no leftover axis or band of the energy figure). Screenshots
+The test waits for both app figures to be drawn with traces (the app's figures used to race: see
+"Figures" in rcmodel.apps.widgets), focuses the first slider's handle (arm length), presses
+ArrowRight three times (3 x 5 mm) and asserts that the readout shows the v_max the model computes
+for that arm length and that both drawn figures changed; then it switches to sprint mode and
+waits for the model's 100 m time and the speed curve (with no leftover axis or band of the
+energy figure). Screenshots
 ``voila_before.png``, ``voila_after.png`` and ``voila_sprint.png`` go to ``_build/screenshots/``.
 """
 
@@ -16,17 +18,12 @@ from __future__ import annotations
 
 import json
 import re
-import socket
-import subprocess
 import sys
-import time
-import urllib.error
-import urllib.request
 from pathlib import Path
 
 import pytest
 
-from _browser import CHROMIUM, CHROMIUM_ARGS
+from _browser import chromium, expected_readout, free_port, server
 
 pytestmark = pytest.mark.browser
 
@@ -38,8 +35,7 @@ OFFSITE = re.compile(r"^(?!(https?|wss?)://127\.0\.0\.1[:/])(https?|wss?)://")
 START_TIMEOUT_S = 90
 #: Voilà's page template links Font Awesome's CSS from this CDN (the only off-site request).
 FONT_AWESOME = "cdn.jsdelivr.net/npm/@fortawesome/"
-#: Page errors that do not fail the test (none: an anywidget "Failed to initialize model" means a
-#: FigureWidget that ignores updates, see ``defer_figure`` in rcmodel.apps.widgets.App).
+#: Page errors that do not fail the test (none).
 TOLERATED_ERRORS: set[str] = set()
 UPDATE_TIMEOUT_MS = 30_000
 
@@ -48,75 +44,22 @@ _FIGURE_DATA_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot
     .map(g => JSON.stringify((g.data || []).map(t => [t.name, t.x, t.y])))"""
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def voila_url():
     if not VOILA.is_file():
         pytest.fail(f"{VOILA} not found: install the stack (make install)", pytrace=False)
-    port = _free_port()
-    build = ROOT / "_build"
-    build.mkdir(exist_ok=True)
-    logfile = open(build / "voila-test.log", "w", encoding="utf-8")
-    proc = subprocess.Popen(
-        [str(VOILA), str(NOTEBOOK.relative_to(ROOT)), f"--port={port}", "--no-browser",
-         "--Voila.ip=127.0.0.1"],
-        cwd=ROOT, stdout=logfile, stderr=subprocess.STDOUT)
-    url = f"http://127.0.0.1:{port}/"
-    try:
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while True:
-            if proc.poll() is not None:
-                pytest.fail(f"voila exited with {proc.returncode}; see _build/voila-test.log",
-                            pytrace=False)
-            try:      # any HTTP answer means the server is up (GET / would start a kernel)
-                with urllib.request.urlopen(url + "voila/static/favicon.ico", timeout=2):
-                    break
-            except urllib.error.HTTPError:
-                break
-            except (urllib.error.URLError, OSError):
-                pass
-            if time.monotonic() > deadline:
-                pytest.fail(f"voila did not answer on {url} within {START_TIMEOUT_S} s",
-                            pytrace=False)
-            time.sleep(0.5)
+    port = free_port()
+    cmd = [VOILA, NOTEBOOK.relative_to(ROOT), f"--port={port}", "--no-browser",
+           "--Voila.ip=127.0.0.1"]
+    with server(cmd, name="voila", url=f"http://127.0.0.1:{port}/", probe="voila/static/favicon.ico",
+                log=ROOT / "_build" / "voila-test.log", cwd=ROOT, timeout_s=START_TIMEOUT_S) as url:
         yield url
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout=15)
-        logfile.close()
 
 
 @pytest.fixture(scope="module")
 def browser():
-    sync_api = pytest.importorskip("playwright.sync_api")
-    if not Path(CHROMIUM).is_file():
-        pytest.fail(f"{CHROMIUM} not found (Debian package chromium)", pytrace=False)
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        try:
-            yield b
-        finally:
-            b.close()
-
-
-def _expected_readout(arm_length_mm: float) -> str:
-    from rcmodel.inputs import config
-    from rcmodel.model import longdist
-
-    setup, params = config.load()
-    s = setup.replace(**{"athlete.arm_length_mm": arm_length_mm})
-    x, y = (c / 1000 for c in s.seat.shoulder_mm)
-    v = float(longdist.max_speed(s, params, x, y).v_max_m_s)
-    return f"v_max = {v:.3f} m/s"
+    with chromium() as b:
+        yield b
 
 
 _READOUT_HAS_JS = "t => document.querySelector('.rcmodel-readout').innerText.includes(t)"
@@ -159,27 +102,29 @@ def test_keyboard_slider_updates_readout_and_figure(voila_url, browser):
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
     offsite: list[str] = []
-    # Requests are watched, not intercepted: with page.route() every request, the 5 MB ESM
-    # bundle of plotly's FigureWidget included, goes through Playwright, which pushes anywidget
-    # past its 2 s initialisation timeout. The machine is offline anyway.
+    # Requests are watched, not intercepted (page.route() would slow every request down; the
+    # machine is offline anyway).
     page.on("request", lambda req: offsite.append(req.url) if OFFSITE.match(req.url) else None)
     try:
         page.goto(voila_url, timeout=START_TIMEOUT_S * 1000)
         page.wait_for_selector(".rcmodel-readout", timeout=START_TIMEOUT_S * 1000)
+        # both app figures drawn with their traces (not just empty axes)
         page.wait_for_function(
-            "document.querySelectorAll('.js-plotly-plot .main-svg').length >= 2",
+            "Array.from(document.querySelectorAll('.rcmodel-app .js-plotly-plot'))"
+            ".filter(g => (g.data || []).length > 0).length >= 2",
             timeout=START_TIMEOUT_S * 1000)
         page.wait_for_timeout(500)
+        assert "This static page has none" not in page.inner_text("body")   # a live kernel
         before_text = page.inner_text(".rcmodel-readout")
         before_data = page.evaluate(_FIGURE_DATA_JS)
-        assert _expected_readout(250) in before_text
+        assert expected_readout(250) in before_text
         page.screenshot(path=str(SCREENSHOTS / "voila_before.png"), full_page=True)
 
         handle = page.locator(".noUi-handle").first      # the first slider: arm length
         handle.focus()
         for _ in range(3):
             page.keyboard.press("ArrowRight")
-        expected = _expected_readout(265)
+        expected = expected_readout(265)
         _wait(page, _READOUT_HAS_JS, expected, f"readout with {expected!r}", errors)
         _wait(page, f"b => ({_FIGURE_DATA_JS})().slice(0, 2).every((d, i) => d !== b[i])",
               before_data, "both figures redrawn", errors)

@@ -1,15 +1,17 @@
 """The live app's callbacks, without a browser: set a slider, check readout and figures."""
 
+import base64
+
 import numpy as np
 import pytest
 
 pytest.importorskip("ipywidgets")
-pytest.importorskip("anywidget")
 
 from rcmodel.apps import widgets
 from rcmodel.figures import interactive  # noqa: E402
 from rcmodel.inputs import config  # noqa: E402
 from rcmodel.model import cycle, longdist, sprint
+from rcmodel.studies import slider_grids  # noqa: E402
 
 
 @pytest.fixture()
@@ -198,7 +200,7 @@ def test_live_session_detection(monkeypatch):
 
 def test_static_slider_figures_are_small_and_consistent(paper):
     setup, params = paper
-    grid = interactive.shoulder_height_grid(setup, params)
+    grid = slider_grids.shoulder_height_grid(setup, params)
     fig = interactive.shoulder_height_slider(grid)
     assert len(fig.data) == 1 + len(grid.y_mm)
     assert all(len(t.x) <= interactive.MAX_POINTS for t in fig.data)
@@ -217,7 +219,7 @@ def test_static_slider_figures_are_small_and_consistent(paper):
 
 def test_static_pelvis_slider(paper):
     setup, params = paper
-    races = interactive.pelvis_grid(setup, params, x_mm=[0, 100, 200], y_mm=50)
+    races = slider_grids.pelvis_grid(setup, params, x_mm=[0, 100, 200], y_mm=50)
     fig = interactive.pelvis_speed_slider(races)
     t = sprint.simulate(setup, params, 0.1, 0.05).summary["t_100m_s"]
     assert races.t_race_s[1] == pytest.approx(t)
@@ -225,14 +227,32 @@ def test_static_pelvis_slider(paper):
     assert interactive.figure_json_bytes(fig) < 100_000
 
 
-def test_deferred_second_figure_gets_the_latest_state(paper):
-    # live sessions create the right FigureWidget once the browser drew the left one
-    app = widgets.App(debounce_s=0, defer_figure=True)
-    assert app.fig_right is None and app._figs.children[1] is app._placeholder
+def test_output_widgets_hold_the_whole_current_figure(paper):
+    # the page draws each figure from the output widget's state alone (no delta messages), so a
+    # view that renders late still draws the current figure: the state is the whole figure
+    app = widgets.App(debounce_s=0)
     app.set(arm_length_mm=265)
     s, v, _ = _expected_long(paper[0], **{"athlete.arm_length_mm": 265.0})
     expected = cycle.evaluate(s, paper[1], 0.080, 0.332, v).cumulative_energy_J
-    np.testing.assert_allclose(app.figure_data()["right"][0]["y"], expected, rtol=1e-12)
-    app._create_right_figure()
-    assert app._figs.children == (app.fig_left, app.fig_right)
-    np.testing.assert_allclose(np.asarray(app.fig_right.data[0].y, float), expected, rtol=1e-12)
+    for out, fig in ((app.out_left, app.fig_left), (app.out_right, app.fig_right)):
+        (output,) = out.outputs
+        spec = output["data"][widgets.PLOTLY_MIME]
+        assert len(spec["data"]) == len(fig.data) > 0
+        assert spec["layout"]["title"]["text"] == fig.layout.title.text
+    y = app.out_right.outputs[0]["data"][widgets.PLOTLY_MIME]["data"][0]["y"]
+    if isinstance(y, dict):      # plotly >= 6 sends arrays as base64 ("bdata")
+        y = np.frombuffer(base64.b64decode(y["bdata"]), dtype=y["dtype"])
+    np.testing.assert_allclose(np.asarray(y, float), expected, rtol=1e-12)
+
+
+def test_cycle_model_toggle_shows_the_push_recovery_cruise(app, paper):
+    from rcmodel.model import pushcruise
+
+    setup, params = paper
+    app.set(model="cycle", shoulder_y_mm=340)
+    expected = pushcruise.cruise(setup, params, 0.080, 0.340)
+    assert app.last["ok"] and app.last["model"] == "cycle"
+    assert f"v_mean = {float(expected.v_mean_m_s):.3f} m/s" in app.readout_text
+    assert "Cycle model" in app.fig_right.layout.title.text and len(app.fig_right.data) > 0
+    app.set(model="paper")
+    assert app.readout_text.startswith("v_max = ")

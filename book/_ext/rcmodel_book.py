@@ -1,7 +1,7 @@
 """Local Sphinx extension of the rcmodel book: a site that works with no network.
 
 Registered in ``_config.yml`` under ``sphinx: local_extensions: {rcmodel_book: book/_ext}``.
-It does three things:
+It does five things:
 
 1. **plotly.js, once per site.** On ``builder-inited`` it writes ``plotly.offline.get_plotlyjs()``
    (the copy bundled in the installed plotly wheel, so JS and Python versions match) to
@@ -19,6 +19,13 @@ It does three things:
    "Identifier 'THEBE_JS_URL' has already been declared". ``html-page-context`` drops exact
    duplicates of inline scripts.
 
+4. **Launch buttons that land somewhere.** The Binder button of the interactive page opens it as
+   a Voila dashboard (the live app alone; a second entry opens it in JupyterLab). Pages generated
+   at build time (``book/athletes/``, the ``rcmodel sweep`` reports, git-ignored) have no launch
+   button: their notebooks are not in the repository, so Binder would open a missing file.
+5. **Version and commit in the footer.** ``rcmodel <version>, commit <hash>`` (with "local
+   changes" when the working tree differs from it), from ``git`` or ``$GITHUB_SHA``.
+
 It also registers the pybtex style ``paperorder`` (``book/references.md``): ``unsrt`` formatting,
 entries sorted by their ``paperorder`` field, so that the paper's references keep its numbering.
 """
@@ -26,7 +33,9 @@ entries sorted by their ``paperorder`` field, so that the paper's references kee
 from __future__ import annotations
 
 import hashlib
+import os
 import shutil
+import subprocess
 from pathlib import Path
 
 from pybtex.plugin import register_plugin
@@ -48,6 +57,12 @@ _MATHJAX_PARTS = (MATHJAX_ENTRY, "input", "output/chtml", "output/chtml.js", "a1
 _CDN_DEFAULT = "https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js"
 
 __version__ = "1.0"
+
+#: The page whose Binder button opens Voila instead of JupyterLab.
+VOILA_PAGE = "book/interactive"
+#: Folders of pages made at build time (not in the repository): no launch button.
+GENERATED_PREFIXES = ("book/athletes/",)
+ROOT = Path(__file__).resolve().parents[2]
 
 
 class PaperOrderSorting(BaseSortingStyle):
@@ -109,7 +124,34 @@ def _copy_mathjax(static: Path) -> None:
     stamp.write_text(source_id)
 
 
+def _git(*args: str) -> str:
+    try:
+        out = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, timeout=20)
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return out.stdout.strip() if out.returncode == 0 else ""
+
+
+def build_stamp() -> str:
+    """``rcmodel <version>, commit <short hash>`` (plus "local changes" for a modified tree)."""
+    try:
+        from importlib.metadata import version
+
+        release = version("rcmodel")
+    except Exception:  # noqa: BLE001 - a book built without the package installed
+        release = "unknown version"
+    commit = _git("rev-parse", "--short=10", "HEAD") or os.environ.get("GITHUB_SHA", "")[:10]
+    if not commit:
+        return f"rcmodel {release}"
+    dirty = _git("status", "--porcelain", "--untracked-files=no")
+    return f"rcmodel {release}, commit {commit}" + (" with local changes" if dirty else "")
+
+
 def _on_config_inited(app: Sphinx, config) -> None:
+    options = dict(config.html_theme_options or {})
+    if not options.get("extra_footer"):
+        options["extra_footer"] = f'<p class="rcmodel-build">{build_stamp()}</p>'
+        config.html_theme_options = options
     # Point MathJax at the local copy unless the book explicitly chose another local path.
     if not config.mathjax_path or "://" in config.mathjax_path:
         if config.mathjax_path not in (None, "", _CDN_DEFAULT):
@@ -150,10 +192,37 @@ def _on_html_page_context(app: Sphinx, pagename, templatename, context, doctree)
         context["script_files"] = unique
 
 
+def _on_launch_buttons(app: Sphinx, pagename, templatename, context, doctree) -> None:
+    """Runs after sphinx-book-theme added its buttons (priority 501): see point 4 above."""
+    buttons = context.get("header_buttons")
+    if not buttons:
+        return
+    groups = [b for b in buttons if b.get("label") == "launch-buttons"]
+    if not groups:
+        return
+    if pagename.startswith(GENERATED_PREFIXES):
+        context["header_buttons"] = [b for b in buttons if b.get("label") != "launch-buttons"]
+        return
+    if pagename != VOILA_PAGE:
+        return
+    for group in groups:
+        extra = []
+        for button in group.get("buttons", []):
+            url = button.get("url", "")
+            lab = f"urlpath=lab/tree/{VOILA_PAGE}.ipynb"
+            if lab in url:
+                extra.append({**button, "text": "Binder (JupyterLab)",
+                              "label": "binder-lab-button"})
+                button["url"] = url.replace(lab, f"urlpath=voila/render/{VOILA_PAGE}.ipynb")
+                button["text"] = "Binder (Voilà app)"
+        group["buttons"] = group.get("buttons", []) + extra
+
+
 def setup(app: Sphinx) -> dict:
     register_plugin("pybtex.style.sorting", "paperorder", PaperOrderSorting)
     register_plugin("pybtex.style.formatting", "paperorder", PaperOrderStyle)
     app.connect("config-inited", _on_config_inited)
     app.connect("builder-inited", _on_builder_inited)
     app.connect("html-page-context", _on_html_page_context)
+    app.connect("html-page-context", _on_launch_buttons, priority=600)
     return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True}

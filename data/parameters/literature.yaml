@@ -8,4 +8,18 @@ inc_form: atan2               # the Annex's arctan(Y/X) is wrong by pi behind th
 torso_rule: cycle             # sprint: one torso angle per push cycle
 start_rule: static            # sprint: first cycle from rest at uniform acceleration
 velocity_scale: 1.0
+# Push-recovery ("cycle") model (rcmodel.model.pushcycle). Certainty codes of the research notes:
+# A = read in an abstract, D = derived from cited numbers, ASSUMPTION = no source value.
+cycle_arms: 2                         # both arms push in racing (the paper model is one arm's W)
+hand_contact: grip                    # the hand only pushes; friction carries F_t
+grip_coefficient: 1.5                 # ASSUMPTION: no racing-glove value; skin on a grab rail 1.72 +- 0.16 dry, 1.42 +- 0.16 wet (Ergonomics 45:717, doi:10.1080/00140130210159247; A)
+out_of_plane_factor: 1.0              # off: Chenier et al. 2021 (Med Eng Phys 87:30) give 3-D forces but no out-of-plane share
+wheel_inertia_kg_m2: 0.065            # ASSUMPTION per rear wheel: no racing value found (everyday wheel 0.14 kg m2)
+recovery_shoulder_speed_deg_s: 506.3  # peak shoulder angular velocity in recovery, elite Chinese racers at maximal speed (A)
+recovery_elbow_speed_deg_s: 465.6     # peak elbow angular velocity in recovery, same source (A)
+recovery_profile_factor: 1.875        # minimum-jerk peak/mean speed, Flash & Hogan 1985 J Neurosci 5:1688
+recovery_min_s: 0.15                  # ASSUMPTION: measured recovery 0.252 +- 0.103 s (A) minus one SD (D); no minimum found
+contact_rule: optimal                 # catch and release for the highest mean speed
+recovery_rule: joints                 # recovery duration from the joint ranges
+seat_constraint: none                 # ASSUMPTION switch: wheel_top = shoulder no lower than the wheel top
 overrides: {}

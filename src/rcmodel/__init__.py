@@ -1,9 +1,10 @@
 """rcmodel: racing-wheelchair propulsion after Loiseau et al. (2022), reproduced and tested.
 
-Modules follow the data flow of DESIGN.md: ``config`` (athlete files, parameter sets),
-``kinematics`` (the paper's Annex), ``strength`` (maximal joint torque), ``resistance`` (rolling
-and air), ``cycle`` (energy of one push cycle), ``longdist`` (maximal cruising speed),
-``figures`` (Plotly figures) and ``cli``.
+The folders are the layers of the data flow, imported downward only (ARCHITECTURE.md at the
+repository root): ``inputs`` (athlete files, parameter sets) -> ``model`` (kinematics, strength,
+resistance, cycle energy, long distance, sprint) -> ``studies`` (reproduction, calibration,
+variants, sensitivity, validation) -> ``figures`` / ``report`` -> ``apps`` (cli, sweep, widgets),
+with the shared ``errors``, ``io``, ``paper`` and ``chunks`` importable from every layer.
 """
 
 __version__ = "0.1.0"

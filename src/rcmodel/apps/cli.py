@@ -1,4 +1,4 @@
-"""``rcmodel`` command line: a thin layer over the package (contract in DESIGN.md).
+"""``rcmodel`` command line: a thin layer over the package (contract in ARCHITECTURE.md).
 
 Every command takes ``--athlete FILE`` (default: the paper's dataset) and ``--params NAME``
 (``literature``, ``calibrated`` or a file). Bad input ends with one line on stderr naming the
@@ -11,14 +11,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from rcmodel.inputs.config import InputError, Setup, load
+from rcmodel import io, paper
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import Setup, load
+from rcmodel.inputs.safeyaml import show
 
 
 class _Parser(argparse.ArgumentParser):
@@ -26,48 +27,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
-    path = Path(path)
-    if not path.parent.exists():
-        raise InputError(f"output {path}: folder {path.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _emit_table(df, dest: str) -> None:
-    text = df.to_csv(index=False, lineterminator="\n")
+    _emit_text(df.to_csv(index=False, lineterminator="\n"), dest)
+
+
+def _emit_text(text: str, dest: str) -> None:
     if dest == "-":
         sys.stdout.write(text)
     else:
-        write_atomic(dest, text)
+        io.write_atomic(dest, text)
 
 
 def _emit_json(obj) -> None:
-    sys.stdout.write(json.dumps(_jsonable(obj), indent=2) + "\n")
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
+    sys.stdout.write(json.dumps(io.canonical(obj, digits=None), indent=2) + "\n")
 
 
 def _number(name, lo, hi, unit):
@@ -76,10 +48,10 @@ def _number(name, lo, hi, unit):
         try:
             v = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {text!r}: not a number") from None
+            raise argparse.ArgumentTypeError(f"{name} = {show(text)}: not a number") from None
         if not (math.isfinite(v) and lo <= v <= hi):
             raise argparse.ArgumentTypeError(
-                f"{name} = {text}: allowed range {lo:g} to {hi:g} {unit}".rstrip())
+                f"{name} = {show(text)[1:-1]}: allowed range {lo:g} to {hi:g} {unit}".rstrip())
         return v
     return parse
 
@@ -88,14 +60,16 @@ def _common(p):
     p.add_argument("--athlete", metavar="FILE", default=None,
                    help="athlete file (default: data/athletes/paper.yaml, the paper's dataset)")
     p.add_argument("--params", metavar="NAME", default=None,
-                   help="parameter set: literature (default), calibrated, or a YAML file")
+                   help="parameter set: literature (default), calibrated, paper-like, or a YAML file")
 
 
 POS_MM = _number("position", -1500, 1500, "mm")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="rcmodel", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="rcmodel", description=__doc__.splitlines()[0],
+                     epilog="File contracts (athlete file, parameter set, JSON keys) and the "
+                            "package layout: ARCHITECTURE.md in the source repository.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("kinematics", help="Annex joint angles over alpha at one shoulder")
@@ -123,6 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true")
+    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
+                   help="paper (default): the paper's model; cycle: the push-recovery model")
     p.set_defaults(func=cmd_long)
 
     p = sub.add_parser("map", help="v_max and cycle energy over a shoulder grid")
@@ -131,8 +107,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--y-mm", nargs=2, type=POS_MM, required=True, metavar=("A", "B"))
     p.add_argument("--step-mm", type=_number("--step-mm", 0.5, 500, "mm"), required=True)
     p.add_argument("--speed-m-s", type=_number("--speed-m-s", 0, 30, "m/s"), default=None,
-                   help="speed of the energy column (default 8.88 m/s, the paper's optimum)")
+                   help="speed of the energy column (default: the paper's optimal speed, "
+                        f"{paper.LONG_FINE_V_MAX_M_S:g} m/s)")
     p.add_argument("--csv", metavar="FILE|-", default="-")
+    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
+                   help="paper (default): v_max and W; cycle: the push-recovery model's cycle")
     p.set_defaults(func=cmd_map)
     p = sub.add_parser("calibrate", help="fit named unknowns to the paper's numbers")
     _common(p)
@@ -145,11 +124,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="start from a named variant of the parameter set (rcmodel.studies.variants)")
     p.add_argument("--out", metavar="FILE", default=None,
                    help="output parameter file (default: data/parameters/calibrated.yaml)")
+    p.add_argument("--search", action="store_true",
+                   help="the combined search of interpretation choices (rcmodel.studies.combined): "
+                        "writes data/reference/combined_search.json and "
+                        "data/parameters/paper-like.yaml")
+    p.add_argument("--search-top", type=int, default=4, metavar="N",
+                   help="with --search: combinations recalibrated and scored (default 4)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_calibrate)
 
     p = sub.add_parser("reproduce", help="the paper's numbers beside the model's")
     p.add_argument("--athlete", metavar="FILE", default=None)
+    p.add_argument("--params", metavar="NAME", default=None,
+                   help="score one parameter set on the 11 compared numbers (default: the "
+                        "literature and calibrated table)")
+    p.add_argument("--quick", action="store_true",
+                   help="with --params: coarse searches (shoulder 20/5 mm, pelvis 50/10 mm)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_reproduce)
     p = sub.add_parser("sweep", help="one papermill report per athlete file, or a parameter grid")
@@ -157,7 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel runs (processes)")
     p.add_argument("--params", metavar="NAME", default=None,
-                   help="parameter set: literature (default), calibrated, or a YAML file")
+                   help="parameter set: literature (default), calibrated, paper-like, or a YAML file")
     p.add_argument("--grid", action="append", default=[], metavar="FIELD=START:STOP:STEP",
                    help="vary an athlete-file field (dotted name, inclusive range or A,B,C); "
                         "repeat for a second field. No notebooks: a table and a figure")
@@ -167,12 +157,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--template", metavar="NOTEBOOK", default=None,
                    help="report template (default: the athlete report shipped in rcmodel/report)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
+                   help="run the reports on a Dask cluster (dask.distributed) instead of --jobs "
+                        "local processes; files are still written here (README: Sweeps on a cluster)")
+    p.add_argument("--model", choices=("paper", "cycle", "both"), default="both",
+                   help="race models in the reports: both (default: the paper's beside the "
+                        "push-recovery model), paper (the paper's alone), cycle")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("sprint", help="sprint model: a race from rest at a pelvis, or the optimum")
     _common(p)
-    g = p.add_mutually_exclusive_group(required=True)
+    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
+                   help="paper: one constant speed per wheel revolution (default); cycle: pushes "
+                        "and recoveries with the continuous dynamics")
+    g = p.add_mutually_exclusive_group()
     g.add_argument("--pelvis-mm", nargs=2, type=POS_MM, metavar=("X", "Y"),
-                   help="pelvis relative to the rear axle (X backwards, as in the Annex)")
+                   help="pelvis relative to the rear axle (X backwards, as in the Annex; "
+                        "default: the athlete file's seat.pelvis_mm)")
     g.add_argument("--optimise", "--optimize", action="store_true",
                    help="coarse-to-fine search of the pelvis for the shortest time")
     p.add_argument("--distance-m", type=_number("--distance-m", 1, 10000, "m"), default=100.0,
@@ -180,7 +180,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout)")
+    p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model cycle: "
+                   "the speed trace (time_s, distance_m, speed_m_s, phase)")
     p.set_defaults(func=cmd_sprint)
     return parser
 
@@ -191,7 +192,8 @@ def cmd_kinematics(args) -> int:
     setup, params = load(args.athlete, args.params)
     x, y = (v / 1000 for v in args.shoulder_mm)
     beta = None if args.beta_deg is None else np.deg2rad(args.beta_deg)
-    k = kinematics.for_setup(setup, x, y, beta_rad=beta, inc_form=params.inc_form)
+    k = kinematics.for_setup(setup, x, y, beta_rad=beta, inc_form=params.inc_form,
+                             shoulder_x=params.shoulder_x)
     import pandas as pd
 
     df = pd.DataFrame({
@@ -228,6 +230,8 @@ def cmd_long(args) -> int:
     from rcmodel.model import longdist
 
     setup, params = load(args.athlete, args.params)
+    if args.model == "cycle":
+        return _long_cycle(args, setup, params)
     if args.optimise:
         opt = longdist.optimise(setup, params, steps_mm=tuple(args.step_mm))
         best = opt.refined
@@ -247,19 +251,57 @@ def cmd_long(args) -> int:
 
 
 def cmd_map(args) -> int:
-    from rcmodel.model import longdist
+    from rcmodel.model import longdist, search
 
     setup, params = load(args.athlete, args.params)
     for name, (a, b) in (("--x-mm", args.x_mm), ("--y-mm", args.y_mm)):
         if not a < b:
             raise InputError(f"{name} = {a:g} {b:g}: needs A < B")
-    xs = longdist.grid_mm(*args.x_mm, args.step_mm)
-    ys = longdist.grid_mm(*args.y_mm, args.step_mm)
-    if xs.size * ys.size > 2_000_000:
-        raise InputError(f"--step-mm = {args.step_mm:g}: {xs.size * ys.size} positions; "
-                         "allowed at most 2000000")
+    from rcmodel.model import kinematics
+
+    n = search.grid_size(*args.x_mm, args.step_mm) * search.grid_size(*args.y_mm, args.step_mm)
+    search.check_work("--step-mm", f"{args.step_mm:g}", n, kinematics.ALPHA_DEG.size, "alpha steps")
+    xs = search.grid_mm(*args.x_mm, args.step_mm)
+    ys = search.grid_mm(*args.y_mm, args.step_mm)
+    if args.model == "cycle":
+        from rcmodel.model import pushseat
+
+        search.check_work("--step-mm", f"{args.step_mm:g}", n, *_CYCLE_COST)
+        _emit_table(pushseat.cruise_map(setup, params, xs, ys).to_frame().round(6), args.csv)
+        return 0
     m = longdist.speed_map(setup, params, xs, ys, speed_m_s=args.speed_m_s)
-    _emit_table(m.to_frame().drop(columns="reason").round(6), args.csv)
+    _emit_text(m.to_csv(), args.csv)
+    return 0
+
+
+#: Work per position of the cycle model (bound of search.check_work): ~24 speeds x 720 points.
+_CYCLE_COST = (24 * 720, "hand-force evaluations: ~24 speeds x 720 half-degree points")
+
+
+def _long_cycle(args, setup, params) -> int:
+    """``long --model cycle``: the push-recovery model's cruising cycle (rcmodel.model.pushcruise)."""
+    from rcmodel.model import longdist, pushcruise, pushseat, search
+
+    if args.optimise:
+        box = longdist.SEARCH_BOX_MM
+        search.check_work("--step-mm", " ".join(f"{v:g}" for v in args.step_mm),
+                          search.search_positions(box["x"], box["y"], tuple(args.step_mm)),
+                          *_CYCLE_COST)
+        out = pushseat.optimise(setup, params, steps_mm=tuple(args.step_mm))
+    else:
+        x, y = (v / 1000 for v in args.shoulder_mm)
+        out = {"shoulder_mm": list(args.shoulder_mm),
+               **pushcruise.cruise(setup, params, x, y).at()}
+    out.update({"model": "cycle", "athlete": setup.name, "params": params.name})
+    if args.json:
+        _emit_json(out)
+    elif args.optimise:
+        edge = " (at the edge of the search box)" if out["at_box_edge"] else ""
+        print(f"v_mean = {out['v_mean_m_s']:.3f} m/s at shoulder {out['shoulder_mm']} mm{edge}")
+    else:
+        print(f"v_mean = {out['v_mean_m_s']:.3f} m/s, {out['push_frequency_hz']:.2f} Hz, push "
+              f"{out['relative_push_time']:.0%} of the cycle, catch {out['catch_deg']:g} deg, "
+              f"release {out['release_deg']:g} deg at shoulder {out['shoulder_mm']} mm")
     return 0
 
 
@@ -267,12 +309,15 @@ def cmd_calibrate(args) -> int:
     from rcmodel.inputs.config import PARAMETERS_DIR
     from rcmodel.studies import calibrate
 
+    if args.search:
+        return _calibrate_search(args)
     setup, params = load(args.athlete, args.params)
     if args.variant:
         from rcmodel.studies import variants
 
         if args.variant not in variants.VARIANTS:
-            raise InputError(f"--variant {args.variant!r}: allowed {', '.join(variants.VARIANTS)}")
+            raise InputError(f"--variant {show(args.variant)}: allowed "
+                             f"{', '.join(variants.VARIANTS)}")
         params = variants.variant_params(params, args.variant)
         setup = params.apply(setup)
     cal = calibrate.fit(setup, params,
@@ -291,9 +336,47 @@ def cmd_calibrate(args) -> int:
     return 0
 
 
+def _calibrate_search(args) -> int:
+    from rcmodel.studies import calibrate, combined
+
+    for name, given in (("--variant", args.variant), ("--targets", args.targets),
+                        ("--unknowns", args.unknowns), ("--out", args.out),
+                        ("--params", args.params)):
+        if given:
+            raise InputError(f"{name}: not allowed with --search (the search starts from the "
+                             "literature set and fits the default targets and unknowns)")
+    if not 1 <= args.search_top <= 20:
+        raise InputError(f"--search-top = {args.search_top}: allowed range 1 to 20")
+    setup = Setup.from_yaml(args.athlete) if args.athlete else None
+    record = combined.search(setup, final_top=args.search_top, command=calibrate.command_line(),
+                             progress=None if args.json else
+                             (lambda m: print(f"search: {m}", file=sys.stderr)))
+    paths = combined.write(record)
+    best = record["final"][0]
+    if args.json:
+        _emit_json({"best": best["label"], "score": best["score"], "hits": best["hits"],
+                    "misses": best["misses"], "written": [p.name for p in paths]})
+    else:
+        for r in record["final"]:
+            print(f"{r['score']:2d}/{len(r['numbers'])}  {r['label']}")
+        print(f"written {', '.join(str(p) for p in paths)}")
+    return 0
+
+
 def cmd_reproduce(args) -> int:
     from rcmodel.studies import calibrate
 
+    if args.params is not None:
+        from rcmodel.inputs.config import Params
+        from rcmodel.studies import combined
+
+        out = combined.reproduce(Setup.from_yaml(args.athlete), Params.load(args.params),
+                                 quick=args.quick)
+        if args.json:
+            _emit_json(out)
+        else:
+            print(combined.reproduce_text(out))
+        return 0
     table = calibrate.reproduction_table(Setup.from_yaml(args.athlete) if args.athlete else None)
     rows = []
     for _, r in table.iterrows():
@@ -318,6 +401,10 @@ def cmd_sprint(args) -> int:
     from rcmodel.model import sprint, wheelie
 
     setup, params = load(args.athlete, args.params)
+    if args.pelvis_mm is None:
+        args.pelvis_mm = list(setup.seat.pelvis_mm)
+    if args.model == "cycle":
+        return _sprint_cycle(args, setup, params)
     extra = {}
     if args.optimise:
         opt = sprint.optimise(setup, params, steps_mm=tuple(args.step_mm),
@@ -328,6 +415,9 @@ def cmd_sprint(args) -> int:
     else:
         x, y = (v / 1000 for v in args.pelvis_mm)
     res = sprint.simulate(setup, params, x, y, args.distance_m)
+    if not res.ok:     # a model outcome: the same one line and exit status as bad input
+        print(f"rcmodel {args.command}: error: {res.message}", file=sys.stderr)
+        return 2
     out = res.to_dict()
     out["wheelie"] = wheelie.check_race(setup, res).to_dict()
     out.update(extra)
@@ -345,13 +435,85 @@ def cmd_sprint(args) -> int:
     return 0
 
 
+def _sprint_cycle(args, setup, params) -> int:
+    """``sprint --model cycle``: the push-recovery race (:mod:`rcmodel.model.pushsprint`)."""
+    from rcmodel.model import pushsprint
+
+    if args.optimise:
+        # the paper model's default grid (20 2) is too fine for integrated races: 50 10 instead
+        steps = (pushsprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
+                 else tuple(args.step_mm))
+        opt = pushsprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m)
+        x, y = (v / 1000 for v in opt["pelvis_mm"])
+    else:
+        opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)
+    res = pushsprint.simulate(setup, params, x, y, distance_m=args.distance_m)
+    if not res.ok:     # a model outcome: the same one line and exit status as bad input
+        print(f"rcmodel {args.command}: error: {res.message}", file=sys.stderr)
+        return 2
+    out = res.to_dict()
+    if opt is not None:
+        out.update({k: opt[k] for k in ("coarse", "fine", "search_box_mm", "at_box_edge")})
+    out.update({"model": "cycle", "athlete": setup.name, "params": params.name})
+    if args.csv:
+        _emit_table(res.trace_csv(), args.csv)
+    if args.json:
+        _emit_json(out)
+    elif args.csv != "-":
+        print(f"{args.distance_m:g} m in {out['t_s']:.3f} s, v_end {out['v_end_m_s']:.3f} m/s, "
+              f"{out['cycles']} pushes at {out['push_frequency_hz']:.2f} Hz, pelvis "
+              f"{out['pelvis_mm']} mm (push-recovery model)")
+    return 0
+
+
+def _check_work(args) -> None:
+    """Refuse, before any work, a search grid too large (rcmodel.model.search.check_work)."""
+    if args.command not in ("long", "sprint") or not getattr(args, "optimise", False):
+        return
+    if getattr(args, "model", "paper") != "paper":
+        return  # the push-recovery model bounds its own search (rcmodel.model.pushsprint)
+    from rcmodel.model import kinematics, longdist, search, sprint
+
+    value = " ".join(f"{v:g}" for v in args.step_mm)
+    box = (longdist if args.command == "long" else sprint).SEARCH_BOX_MM
+    n = search.search_positions(box["x"], box["y"], tuple(args.step_mm))
+    if args.command == "long":
+        search.check_work("--step-mm", value, n, kinematics.ALPHA_DEG.size, "alpha steps")
+        return
+    setup, params = load(args.athlete, args.params)
+    betas = 1 if params.torso_rule == "fixed" else sprint.torso_grid_deg(setup).size
+    cycles = sprint.cycle_count(args.distance_m, sprint.cycle_distance_m(setup))
+    alpha = kinematics.ALPHA_DEG.size
+    search.check_work("--step-mm", value, n, betas * (alpha + cycles),
+                      f"{betas} torso angles x ({alpha} alpha steps + {cycles} cycles)",
+                      search.MAX_SPRINT_WORK)
+
+
+def _check_outputs(args) -> None:
+    """Refuse, before any work, an output file that cannot be written (rcmodel.io.check_writable)."""
+    if args.command == "sweep":
+        return  # its --out is a folder (rcmodel.apps.sweep checks it)
+    for option in ("csv", "out"):
+        dest = getattr(args, option, None)
+        if isinstance(dest, str) and dest != "-":
+            io.check_writable(dest, f"--{option}")
+
+
+#: Longest error message printed (a last guard: every message cuts its own values first).
+MAX_MESSAGE_CHARS = 1000
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        _check_outputs(args)
+        _check_work(args)
         return args.func(args)
     except InputError as exc:
-        print(f"rcmodel {args.command}: error: {exc}", file=sys.stderr)
+        text = " ".join(str(exc).split())  # one line, whatever the message holds
+        text = text if len(text) <= MAX_MESSAGE_CHARS else text[:MAX_MESSAGE_CHARS] + "..."
+        print(f"rcmodel {args.command}: error: {text}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0

@@ -91,3 +91,21 @@ def setup_notebook() -> None:
     if RENDERER_NAME not in pio.renderers:
         pio.renderers[RENDERER_NAME] = LeanHtmlRenderer()
     pio.renderers.default = DEFAULT_RENDERER
+
+
+def glue(name: str, variable, display: bool = True) -> None:
+    """Store ``variable`` under ``name`` for the book's ``{glue}`` roles (``myst_nb.glue``).
+
+    The book build has myst-nb and uses it as it is. Where it is not installed (the lean Binder
+    environment, a plain copy of the package) the page still runs: the value is displayed when
+    ``display`` is true and otherwise dropped, since only the book reads glued values.
+    """
+    try:
+        from myst_nb import glue as myst_glue
+    except ImportError:
+        if display:
+            from IPython.display import display as show
+
+            show(variable)
+        return
+    myst_glue(name, variable, display=display)

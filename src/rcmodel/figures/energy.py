@@ -63,3 +63,29 @@ def energy_vs_alpha(result, *, title=None) -> go.Figure:
         template="plotly_white", height=760, legend={"orientation": "h", "y": -0.12},
         margin={"l": 60, "r": 20, "t": 90, "b": 40})
     return fig
+
+
+def energy_vs_speed(curves: dict, *, mark_v_m_s: float | None = None, mark_text: str = "",
+                    title: str = "Energy per push cycle against speed") -> go.Figure:
+    """W(v) per sign rule, E_n(v), and each rule's v_max (:func:`rcmodel.studies.scans.energy_vs_speed`)."""
+    speeds = curves["speed_m_s"]
+    colours = ["#1f77b4", "#2ca02c", "#9467bd", "#8c564b"]
+    fig = go.Figure()
+    for colour, (rule, w) in zip(colours, curves["energy_J"].items(), strict=False):
+        fig.add_trace(go.Scatter(x=speeds, y=np.round(w, 3), name=f"W(v), {rule} sign rule",
+                                 line={"color": colour, "width": 3}))
+    fig.add_trace(go.Scatter(x=speeds, y=np.round(curves["energy_needed_J"], 3),
+                             name="E_n(v), rolling + drag", line={"color": "#d62728", "dash": "dash"}))
+    e_n = curves["energy_at_v_max_J"].values()
+    for colour, (rule, v), e in zip(colours, curves["v_max_m_s"].items(), e_n, strict=False):
+        fig.add_trace(go.Scatter(x=[v], y=[round(float(e), 3)], mode="markers",
+                                 name=f"v_max {v:.2f} m/s ({rule})",
+                                 marker={"size": 12, "color": colour, "symbol": "circle-open",
+                                         "line": {"width": 3}}))
+    if mark_v_m_s is not None:
+        fig.add_vline(x=mark_v_m_s, line={"dash": "dot", "color": "#555"}, annotation_text=mark_text)
+    fig.update_layout(title=title, xaxis={"title": "wheelchair speed v [m/s]"},
+                      yaxis={"title": "energy per cycle [J]", "rangemode": "tozero"},
+                      template="plotly_white", height=480, legend={"orientation": "h", "y": -0.2},
+                      margin={"l": 60, "r": 20, "t": 60, "b": 40})
+    return fig

@@ -3,15 +3,13 @@
 Each figure holds one trace per grid value, all hidden but one, and a ``layout.sliders`` whose
 steps (``method="update"``) toggle ``visible`` and change the title. It is pure plotly.js, so the
 slider works on the static book page, offline. The model runs while the notebook is executed
-(``*_grid`` functions); the builders (``*_slider``) only draw.
+(the ``*_grid`` functions of :mod:`rcmodel.studies.slider_grids`); the builders here only draw.
 
 Page weight: every trace is rounded to 4 significant decimals and has at most
 :data:`MAX_POINTS` points; 21 shoulder heights x 181 points is about 40 kB of JSON.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 import plotly.graph_objects as go
@@ -20,8 +18,6 @@ import plotly.graph_objects as go
 MAX_POINTS = 200
 #: Decimals kept in the figure JSON.
 DIGITS = 4
-#: The paper's optimal cruising speed (sec. 3.1), the default speed of the energy curves [m/s].
-PAPER_SPEED_M_S = 8.88
 
 
 def _round(a, digits=DIGITS):
@@ -55,53 +51,7 @@ def _slider(labels, titles, n_fixed, active, prefix, suffix, n_traces_per_step=1
 
 # ---- shoulder height on the energy vs alpha curve (long-distance model) ------------------------
 
-@dataclass(frozen=True)
-class ShoulderHeightGrid:
-    """Cumulative cycle energy over alpha at a fixed shoulder X for a series of heights Y."""
-
-    x_mm: float
-    y_mm: np.ndarray             # (m,)
-    speed_m_s: float
-    alpha_deg: np.ndarray        # (n,)
-    cumulative_J: np.ndarray     # (m, n)
-    energy_J: np.ndarray         # (m,) W at speed_m_s
-    energy_needed_J: float       # E_n at speed_m_s
-    v_max_m_s: np.ndarray        # (m,)
-    reason: np.ndarray           # (m,)
-    contact_deg: list            # m lists of [start, end] runs
-
-
-#: Default shoulder heights of :func:`shoulder_height_grid`: 250 to 450 mm in 10 mm steps.
-SHOULDER_Y_MM = tuple(range(250, 451, 10))
-#: Default pelvis X of :func:`pelvis_grid`: 0 to 500 mm in 25 mm steps (at Y = 50 mm).
-PELVIS_X_MM = tuple(range(0, 501, 25))
-
-
-def shoulder_height_grid(setup, params, *, x_mm=80.0, y_mm=SHOULDER_Y_MM,
-                         speed_m_s=PAPER_SPEED_M_S) -> ShoulderHeightGrid:
-    """Run the long-distance model at shoulder (``x_mm``, each of ``y_mm``) [mm].
-
-    The curves are W accumulated over alpha at ``speed_m_s`` (default the paper's 8.88 m/s, as in
-    its Fig. 4); ``v_max_m_s`` is each height's own cruising speed.
-    """
-    from rcmodel.model import cycle, kinematics, longdist, resistance
-
-    y_mm = np.asarray(y_mm, float)
-    xs = np.full(y_mm.shape, float(x_mm)) / 1000.0
-    ys = y_mm / 1000.0
-    t = cycle.terms(setup, params, xs, ys)
-    step = cycle.step_energy(t, float(speed_m_s))
-    cum = cycle.cumulative_energy(step)
-    res = longdist.max_speed(setup, params, xs, ys)
-    runs = [kinematics.contact_runs(kinematics.ALPHA_DEG, t.reach[i]) for i in range(y_mm.size)]
-    return ShoulderHeightGrid(
-        x_mm=float(x_mm), y_mm=y_mm, speed_m_s=float(speed_m_s),
-        alpha_deg=kinematics.ALPHA_DEG.copy(), cumulative_J=cum, energy_J=cum[:, -1],
-        energy_needed_J=float(resistance.energy_needed(setup, float(speed_m_s))),
-        v_max_m_s=res.v_max_m_s, reason=res.reason, contact_deg=runs)
-
-
-def shoulder_height_slider(grid: ShoulderHeightGrid, *, active_y_mm=None) -> go.Figure:
+def shoulder_height_slider(grid, *, active_y_mm=None) -> go.Figure:
     """Energy vs alpha with a slider over the shoulder height (no kernel needed)."""
     idx = downsample(grid.alpha_deg.size)
     a = _round(grid.alpha_deg[idx], 1)
@@ -141,52 +91,7 @@ def shoulder_height_slider(grid: ShoulderHeightGrid, *, active_y_mm=None) -> go.
 
 # ---- pelvis position on the sprint speed curve --------------------------------------------------
 
-@dataclass(frozen=True)
-class PelvisGrid:
-    """Sprint races (speed against time) over a series of pelvis positions."""
-
-    pelvis_mm: np.ndarray        # (m, 2)
-    distance_m: float
-    t_s: list                    # m arrays: speed-profile breakpoints [s] (empty: no race)
-    v_m_s: list                  # m arrays [m/s]
-    t_race_s: np.ndarray         # (m,) race time, inf where no race
-    v_max_m_s: np.ndarray        # (m,) NaN where no race
-    message: list                # m strings ('' when the race ran)
-    torso_rule: str
-
-
-def pelvis_grid(setup, params, *, x_mm=PELVIS_X_MM, y_mm=50.0, distance_m=100.0,
-                torso_rule=None) -> PelvisGrid:
-    """Run :func:`rcmodel.model.sprint.simulate` at pelvis (each x_mm, each y_mm) [mm] (broadcast)."""
-    from rcmodel.inputs.config import InputError
-    from rcmodel.model import sprint
-
-    xs, ys = np.broadcast_arrays(np.asarray(x_mm, float).ravel(), np.asarray(y_mm, float).ravel())
-    ts, vs, tr, vm, msg = [], [], [], [], []
-    rule = torso_rule or params.torso_rule
-    for x, y in zip(xs, ys, strict=True):
-        try:
-            res = sprint.simulate(setup, params, x / 1000.0, y / 1000.0, distance_m,
-                                  torso_rule=rule)
-        except InputError as exc:
-            ts.append(np.empty(0))
-            vs.append(np.empty(0))
-            tr.append(np.inf)
-            vm.append(np.nan)
-            msg.append(str(exc).splitlines()[0])
-            continue
-        trace = res.trace()
-        ts.append(trace["t_s"].to_numpy(float))
-        vs.append(trace["v_m_s"].to_numpy(float))
-        tr.append(float(res.summary["t_s"]))
-        vm.append(float(res.summary["v_max_m_s"]))
-        msg.append("")
-    return PelvisGrid(pelvis_mm=np.column_stack([xs, ys]), distance_m=float(distance_m), t_s=ts,
-                      v_m_s=vs, t_race_s=np.asarray(tr), v_max_m_s=np.asarray(vm), message=msg,
-                      torso_rule=rule)
-
-
-def pelvis_speed_slider(grid: PelvisGrid, *, vary="x", active=None) -> go.Figure:
+def pelvis_speed_slider(grid, *, vary="x", active=None) -> go.Figure:
     """Sprint speed against time with a slider over the pelvis positions of ``grid``.
 
     ``vary`` ("x" or "y") names the coordinate the slider moves (for its labels); ``active`` is the

@@ -89,3 +89,37 @@ def workspace(setup, shoulder_mm=None, *, beta_deg=None, inc_form="atan2", pelvi
         margin={"l": 60, "r": 20, "t": 60, "b": 20},
     )
     return fig
+
+
+def joint_angles(kin, limits, *, paper_window_deg=None, title: str = "Joint angles") -> go.Figure:
+    """delta and gamma around the revolution where the arm triangle closes, the reach band, the
+    stated limits (dashed) and, shaded, a contact window [deg] to compare with (the paper's)."""
+    a = kinematics.ALPHA_DEG
+    on = kin.triangle
+    delta_deg, gamma_deg = np.rad2deg(kin.delta), np.rad2deg(kin.gamma)
+    fig = go.Figure()
+    if paper_window_deg is not None:
+        lo, hi = paper_window_deg
+        fig.add_vrect(x0=lo, x1=hi, fillcolor="#ff7f0e", opacity=0.12, line_width=0,
+                      annotation_text=f"paper's contact {lo:g}-{hi:g} deg",
+                      annotation_position="top left")
+    fig.add_trace(go.Scatter(x=a, y=np.where(on, np.round(delta_deg, 2), np.nan),
+                             name="delta, shoulder", line={"color": "#2ca02c", "width": 3}))
+    fig.add_trace(go.Scatter(x=a, y=np.where(on, np.round(gamma_deg, 2), np.nan),
+                             name="gamma = -theta, interior elbow",
+                             line={"color": "#9467bd", "width": 3}))
+    fig.add_trace(go.Scatter(x=a, y=np.where(kin.reachable, -60, np.nan),
+                             name="hand can hold the rim", mode="lines",
+                             line={"color": "#1f77b4", "width": 8}))
+    for y, text, colour in ((limits.shoulder_deg[0], "shoulder minimum", "#2ca02c"),
+                            (limits.elbow_deg[0], "elbow minimum", "#9467bd"),
+                            (limits.elbow_deg[1], "elbow maximum", "#9467bd")):
+        fig.add_hline(y=y, line={"dash": "dash", "color": colour},
+                      annotation_text=f"{text} {y:g} deg", annotation_position="bottom right")
+    fig.update_layout(
+        title=title,
+        xaxis={"title": "alpha, hand position on the rim [deg] (0 = top, 90 = rear)",
+               "range": [0, 360], "dtick": 30},
+        yaxis={"title": "joint angle [deg]"}, template="plotly_white", height=480,
+        legend={"orientation": "h", "y": -0.2}, margin={"l": 60, "r": 20, "t": 60, "b": 40})
+    return fig

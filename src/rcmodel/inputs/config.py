@@ -1,7 +1,7 @@
 """Athlete files and parameter sets: frozen dataclasses with validation.
 
 An athlete file (YAML) describes one athlete, one chair and one seat (``data/athletes/*.yaml``); its
-contract is in ``DESIGN.md``. Every key carries its unit (``arm_length_mm``); inside the model every
+contract is in ``ARCHITECTURE.md``. Every key carries its unit (``arm_length_mm``); inside the model every
 quantity is SI, exposed through properties (``Athlete.arm_length_m``).
 
 A parameter set (``data/parameters/*.yaml``, chosen with ``--params literature|calibrated|FILE``)
@@ -9,7 +9,9 @@ holds the model's interpretation choices (sign rule, torso rule, ...) and overri
 fields (for example a calibrated ``athlete.strength_scale``).
 
 Every bad value raises :class:`InputError`, whose message is one line naming the file, the field, the
-value and the allowed range.
+value (cut to a readable length) and the allowed range. Files are read by
+:mod:`rcmodel.inputs.safeyaml`: bounded size, YAML 1.2 numbers, no duplicate keys, no aliases that
+expand beyond a budget.
 """
 
 from __future__ import annotations
@@ -17,20 +19,43 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
+from rcmodel import paper
+from rcmodel.errors import InputError
+from rcmodel.inputs import fields, safeyaml
+from rcmodel.inputs.choices import CHOICES
+from rcmodel.inputs.safeyaml import show
 
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 ATHLETES_DIR = DATA_DIR / "athletes"
 PARAMETERS_DIR = DATA_DIR / "parameters"
 DEFAULT_ATHLETE = ATHLETES_DIR / "paper.yaml"
+#: Environment variable naming the athletes folder (first place :func:`athletes_dir` looks).
+ATHLETES_ENV = "RCMODEL_ATHLETES"
 
 
-class InputError(ValueError):
-    """A bad value in an athlete file, a parameter set or a command-line option (one line)."""
+def athletes_dir(cwd: Path | None = None) -> Path:
+    """The folder of athlete files that lists of athletes use (the live app's menu).
+
+    Search order: ``$RCMODEL_ATHLETES``; else the first ``data/athletes`` folder in the current
+    folder or one of its parents (a clone of the repository, also when the package is installed
+    as a plain copy, and from ``book/``); else the package's own copy (:data:`ATHLETES_DIR`).
+    A file named on the command line (``--athlete PATH``) is read from that path, not from here.
+    """
+    forced = os.environ.get(ATHLETES_ENV)
+    if forced:
+        return Path(forced)
+    here = Path.cwd() if cwd is None else Path(cwd)
+    for folder in (here, *here.resolve().parents):
+        if (folder / "data" / "athletes").is_dir():
+            return folder / "data" / "athletes"
+    return ATHLETES_DIR
+#: Allowed range of a parameter set's ``velocity_scale``.
+VELOCITY_SCALE_RANGE = (0.2, 5.0)
 
 
 def _spec(default, lo=None, hi=None, *, unit="", kind=float, hint=None, optional=False):
@@ -46,11 +71,11 @@ _MM_HINT = "the unit is mm; a value below 1 looks like metres"
 
 @dataclass(frozen=True)
 class Athlete:
-    """Anthropometry and strength of the athlete (paper sec. 2.3; mass and height: DESIGN.md)."""
+    """Anthropometry and strength of the athlete (paper sec. 2.3; mass and height: literature values)."""
 
-    arm_length_mm: float = _spec(250.0, 100, 600, unit="mm", hint=_MM_HINT)
-    forearm_length_mm: float = _spec(300.0, 100, 600, unit="mm", hint=_MM_HINT)
-    torso_length_mm: float = _spec(550.0, 200, 1000, unit="mm", hint=_MM_HINT)
+    arm_length_mm: float = _spec(paper.ARM_LENGTH_MM, 100, 600, unit="mm", hint=_MM_HINT)
+    forearm_length_mm: float = _spec(paper.FOREARM_LENGTH_MM, 100, 600, unit="mm", hint=_MM_HINT)
+    torso_length_mm: float = _spec(paper.TORSO_LENGTH_MM, 200, 1000, unit="mm", hint=_MM_HINT)
     body_mass_kg: float = _spec(60.0, 20, 200, unit="kg")
     height_m: float = _spec(1.75, 1.0, 2.5, unit="m", hint="the unit is m; a value above 3 looks like cm")
     strength_scale: float = _spec(1.0, 0.0, 5.0)
@@ -82,8 +107,8 @@ class Chair:
     ground.
     """
 
-    wheel_diameter_mm: float = _spec(700.0, 400, 720, unit="mm", hint=_MM_HINT)
-    pushrim_diameter_mm: float = _spec(350.0, 200, 600, unit="mm", hint=_MM_HINT)
+    wheel_diameter_mm: float = _spec(paper.WHEEL_DIAMETER_MM, 400, 720, unit="mm", hint=_MM_HINT)
+    pushrim_diameter_mm: float = _spec(paper.PUSHRIM_DIAMETER_MM, 200, 600, unit="mm", hint=_MM_HINT)
     mass_kg: float = _spec(9.0, 3, 40, unit="kg")
     wheelbase_mm: float = _spec(1500.0, 800, 2200, unit="mm", hint=_MM_HINT)
     centre_of_mass_ahead_mm: float = _spec(250.0, 0, 1500, unit="mm", hint=_MM_HINT)
@@ -105,9 +130,9 @@ class Limits:
     ``elbow_deg`` applies to the interior elbow angle gamma = -theta (180 deg = straight arm).
     """
 
-    torso_deg: tuple[float, float] = _spec((20.0, 45.0), -90, 90, unit="deg")
-    shoulder_deg: tuple[float, float] = _spec((-30.0, 170.0), -180, 360, unit="deg")
-    elbow_deg: tuple[float, float] = _spec((20.0, 175.0), 0, 180, unit="deg")
+    torso_deg: tuple[float, float] = _spec(paper.TORSO_DEG, -90, 90, unit="deg")
+    shoulder_deg: tuple[float, float] = _spec(paper.SHOULDER_DEG, -180, 360, unit="deg")
+    elbow_deg: tuple[float, float] = _spec(paper.ELBOW_DEG, 0, 180, unit="deg")
 
 
 @dataclass(frozen=True)
@@ -119,9 +144,9 @@ class Seat:
     X_shoulder = L_torso cos(beta) - X_pelvis, Y_shoulder = L_torso sin(beta) + Y_pelvis).
     """
 
-    shoulder_mm: tuple[float, float] = _spec((80.0, 332.0), -1500, 1500, unit="mm")
-    pelvis_mm: tuple[float, float] = _spec((100.0, 50.0), -1500, 1500, unit="mm")
-    torso_deg: float = _spec(20.0, -90, 90, unit="deg")
+    shoulder_mm: tuple[float, float] = _spec(paper.LONG_FINE_SHOULDER_MM, -1500, 1500, unit="mm")
+    pelvis_mm: tuple[float, float] = _spec(paper.SPRINT_START_PELVIS_MM, -1500, 1500, unit="mm")
+    torso_deg: float = _spec(paper.TORSO_DEG[0], -90, 90, unit="deg")
 
 
 @dataclass(frozen=True)
@@ -158,29 +183,30 @@ class Setup:
 
     @classmethod
     def from_yaml(cls, path: str | Path | None = None) -> Setup:
-        """Read and validate an athlete file (``safe_load`` only); ``None`` is the paper's dataset."""
+        """Read and validate an athlete file (:mod:`~rcmodel.inputs.safeyaml`); ``None``: the paper's."""
         path = Path(path) if path is not None else DEFAULT_ATHLETE
-        data = _read_yaml(path)
-        return cls.from_dict(data, origin=str(path))
+        data = _read_yaml(path, "athlete file")
+        shown = safeyaml.show_path(path)
+        setup = cls.from_dict(data, origin=shown)
+        return setup if shown == str(path) else dataclasses.replace(setup, path=str(path))
 
     @classmethod
     def from_dict(cls, data: Any, *, origin: str = "<dict>") -> Setup:
         """Build a validated Setup from a mapping shaped like an athlete file."""
         if not isinstance(data, dict):
+            got = "an empty file" if data is None else f"a {type(data).__name__}"
             raise InputError(
                 f"{origin}: the file must be a mapping of sections (name, athlete, chair, ...), "
-                f"got {type(data).__name__}"
+                f"got {got}"
             )
         sections = {f.name: f.type for f in dataclasses.fields(cls)}
         allowed = [k for k in sections if k != "path"]
         _reject_unknown(data, allowed, origin, "")
         if "name" not in data or data["name"] in (None, ""):
             raise InputError(f"{origin}: field 'name' is missing: every athlete file needs a name")
-        if not isinstance(data["name"], str):
-            raise InputError(f"{origin}: field 'name' = {data['name']!r}: must be a text")
+        _check_text(data["name"], origin, "name", one_line=True)
         source = data.get("source", "")
-        if not isinstance(source, str):
-            raise InputError(f"{origin}: field 'source' = {source!r}: must be a text")
+        _check_text(source, origin, "source")
         parts = {}
         for key, klass in SECTIONS.items():
             parts[key] = _build_section(klass, data.get(key, {}), origin, key)
@@ -195,14 +221,25 @@ class Setup:
         return out
 
     def replace(self, **dotted: Any) -> Setup:
-        """A validated copy with fields changed, by dotted name: ``replace(**{"chair.mass_kg": 8})``."""
+        """A validated copy with fields changed, by field path (:mod:`rcmodel.inputs.fields`).
+
+        ``replace(**{"chair.mass_kg": 8})``; one coordinate of a pair: ``"seat.shoulder_mm[1]"``.
+        """
         data = self.to_dict()
         for key, value in dotted.items():
-            section, _, name = key.partition(".")
-            if section not in SECTIONS or not name:
+            try:
+                path = fields.parse(key)
+            except InputError:
+                raise InputError(f"{self.path or self.name}: unknown field '{key}'") from None
+            section, name = path.section, path.name
+            if section not in SECTIONS:
                 raise InputError(f"{self.path or self.name}: unknown field '{key}'")
             _reject_unknown({name: value}, [f.name for f in dataclasses.fields(SECTIONS[section])],
                             self.path or self.name, section + ".")
+            if path.index is not None:
+                pair = list(data[section][name])
+                pair[path.index] = value
+                value = pair
             data[section][name] = value
         return Setup.from_dict(data, origin=self.path or self.name)
 
@@ -221,27 +258,38 @@ SECTIONS: dict[str, type] = {
 }
 
 
-def _read_yaml(path: Path) -> Any:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{path}: file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(f"{path}: not valid YAML{where}") from None
+def _read_yaml(path: Path, what: str = "file") -> Any:
+    """A YAML input file, read by :func:`rcmodel.inputs.safeyaml.load` (bounded, strict)."""
+    return safeyaml.load(path, what)
+
+
+#: Longest name of an athlete or a parameter set [characters].
+MAX_NAME_CHARS = 200
+
+
+def _check_text(value: Any, origin: str, name: str, *, one_line: bool = False) -> str:
+    if not isinstance(value, str):
+        raise InputError(f"{origin}: field '{name}' = {show(value)}: must be a text "
+                         "(put it in quotes)")
+    if one_line:
+        if len(value) > MAX_NAME_CHARS:
+            raise InputError(f"{origin}: field '{name}' = {show(value)}: {len(value)} characters; "
+                             f"allowed at most {MAX_NAME_CHARS}")
+        if any(ord(c) < 32 or ord(c) == 127 for c in value):
+            raise InputError(f"{origin}: field '{name}' = {show(value)}: must be one line of text "
+                             "without control characters")
+    return value
 
 
 def _reject_unknown(data: dict, allowed: list[str], origin: str, prefix: str) -> None:
     for key in data:
+        if not isinstance(key, str):
+            raise InputError(f"{origin}: field name {prefix}{show(key)} is not a text; allowed: "
+                             f"{', '.join(prefix + a for a in allowed)}")
         if key not in allowed:
             close = difflib.get_close_matches(str(key), allowed, n=1)
             hint = f"; did you mean '{prefix}{close[0]}'?" if close else f"; allowed: {', '.join(allowed)}"
-            raise InputError(f"{origin}: unknown field '{prefix}{key}'{hint}")
+            raise InputError(f"{origin}: unknown field '{prefix}{show(key)[1:-1]}'{hint}")
 
 
 def _range_text(meta: dict) -> str:
@@ -251,9 +299,15 @@ def _range_text(meta: dict) -> str:
 
 def _check_number(value: Any, meta: dict, origin: str, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"{origin}: field '{name}' = {value!r}: must be a number, {_range_text(meta)}")
+        raise InputError(f"{origin}: field '{name}' = {show(value)}: must be a number, "
+                         f"{_range_text(meta)}")
+    if isinstance(value, int) and not -1e300 < value < 1e300:  # exact: float() would overflow
+        raise InputError(f"{origin}: field '{name}' = {show(value)}: {_range_text(meta)}")
     value = float(value)
-    if not math.isfinite(value) or not meta["lo"] <= value <= meta["hi"]:
+    if not math.isfinite(value):
+        raise InputError(f"{origin}: field '{name}' = {value}: must be a finite number, "
+                         f"{_range_text(meta)}")
+    if not meta["lo"] <= value <= meta["hi"]:
         hint = ""
         if meta["hint"] and meta["unit"] == "mm" and 0 < abs(value) < 1:
             hint = f" ({meta['hint']})"
@@ -267,7 +321,7 @@ def _build_section(klass: type, data: Any, origin: str, section: str):
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise InputError(f"{origin}: section '{section}' = {data!r}: must be a mapping of fields")
+        raise InputError(f"{origin}: section '{section}' = {show(data)}: must be a mapping of fields")
     fields = {f.name: f for f in dataclasses.fields(klass)}
     _reject_unknown(data, list(fields), origin, section + ".")
     values = {}
@@ -279,16 +333,18 @@ def _build_section(klass: type, data: Any, origin: str, section: str):
             values[name] = None
         elif meta["kind"] is str:
             if not isinstance(value, str):
-                raise InputError(f"{origin}: field '{full}' = {value!r}: must be a file path (text)")
+                raise InputError(f"{origin}: field '{full}' = {show(value)}: must be a file path "
+                                 "(text)")
             values[name] = value
         elif isinstance(default, tuple):
             if not isinstance(value, (list, tuple)) or len(value) != 2:
                 raise InputError(
-                    f"{origin}: field '{full}' = {value!r}: must be a pair [a, b], {_range_text(meta)}"
+                    f"{origin}: field '{full}' = {show(value)}: must be a pair [a, b], "
+                    f"{_range_text(meta)}"
                 )
             pair = tuple(_check_number(v, meta, origin, full) for v in value)
             if name.endswith("_deg") and section == "limits" and not pair[0] < pair[1]:
-                raise InputError(f"{origin}: field '{full}' = {list(value)!r}: needs min < max")
+                raise InputError(f"{origin}: field '{full}' = {show(list(value))}: needs min < max")
             values[name] = pair
         elif name == "drag_area_m2" and value == "samozino":
             values[name] = value
@@ -300,15 +356,6 @@ def _build_section(klass: type, data: Any, origin: str, section: str):
 # --------------------------------------------------------------------------------------------
 # Parameter sets
 # --------------------------------------------------------------------------------------------
-
-_CHOICES = {
-    "strength_model": ("anderson", "separable"),
-    "velocity_factor": ("anderson", "hill", "linear"),
-    "sign_rule": ("concentric", "push"),
-    "inc_form": ("atan2", "literal"),
-    "torso_rule": ("cycle", "step", "fixed"),
-    "start_rule": ("static", "trapezoid"),
-}
 
 
 @dataclass(frozen=True)
@@ -339,6 +386,50 @@ class Params:
     start_rule: str = "static"
     #: Multiplies every joint angular velocity inside the velocity factor (1 = literature).
     velocity_scale: float = 1.0
+    # Readings of the paper tried by the combined study (rcmodel.studies.combined); the
+    # defaults are the model's own reading, so a set that omits them behaves as before.
+    #: The hand moves towards ``decreasing`` alpha during a push (forward rolling), or
+    #: ``increasing`` (the rim read the other way round; matters for the push sign rule).
+    push_direction: str = "decreasing"
+    #: Torque-velocity curve held at its value at this joint speed [deg/s] above it, instead
+    #: of falling to zero (None: not held).
+    velocity_hold_deg_s: float | None = None
+    #: Long-distance energy needed per ``revolution`` (pi D_wheel of travel) or per
+    #: ``push_arc`` (the travel while the hand holds the rim).
+    energy_per: str = "revolution"
+    #: The joint work of ``one`` arm, or of ``both`` arms (twice the torque), against the
+    #: chair's whole resistance.
+    arms: str = "one"
+    #: The paper's shoulder X counts ``forward`` from the axle (ours) or ``backward``.
+    shoulder_x: str = "forward"
+    #: The paper's alpha labels: ``ours`` or counted from the top ``along_push``
+    #: (alpha_paper = 360 - alpha); used when contact windows are compared with the paper.
+    alpha_label: str = "ours"
+    # Push-recovery ("cycle") model, rcmodel.model.pushcycle; sources in its docstrings.
+    #: Arms pushing the rims at the same time (both, in racing).
+    cycle_arms: int = _spec(2, 1, 2, kind=int)
+    #: Hand-rim contact: ``grip`` (press, F_t <= mu F_n), ``press`` (F_n >= 0) or ``free``.
+    hand_contact: str = "grip"
+    #: mu of the grip rule; ASSUMPTION (skin on a grab rail 1.42-1.72; no glove value found).
+    grip_coefficient: float = _spec(1.5, 0.05, 10.0)
+    #: Share of the hand force left in the wheel plane (1 = off; no source value).
+    out_of_plane_factor: float = _spec(1.0, 0.1, 1.0)
+    #: Rotational inertia of one rear wheel; ASSUMPTION (no racing value found).
+    wheel_inertia_kg_m2: float = _spec(0.065, 0.0, 1.0, unit="kg m^2")
+    #: Peak joint speeds of the unloaded recovery (elite racers, maximal speed, roller).
+    recovery_shoulder_speed_deg_s: float = _spec(506.3, 50.0, 3000.0, unit="deg/s")
+    recovery_elbow_speed_deg_s: float = _spec(465.6, 50.0, 3000.0, unit="deg/s")
+    #: Peak over mean joint speed of the recovery motion (minimum jerk: 15/8; 1: constant).
+    recovery_profile_factor: float = _spec(1.875, 1.0, 3.0)
+    #: Shortest recovery; ASSUMPTION (measured 0.252 +- 0.103 s; minimum not found).
+    recovery_min_s: float = _spec(0.15, 0.0, 2.0, unit="s")
+    #: Catch and release: ``optimal`` (highest mean speed) or ``window`` (whole reach window).
+    contact_rule: str = "optimal"
+    #: Recovery duration from the ``joints`` ranges, or the rest of the ``revolution``.
+    recovery_rule: str = "joints"
+    #: Seat search constraint of the cycle model: ``none``, or ``wheel_top`` (shoulder no lower
+    #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.pushseat.allowed).
+    seat_constraint: str = "none"
     #: Athlete-file fields replaced by this set, by dotted name.
     overrides: dict = field(default_factory=dict)
     #: Free-form provenance (targets, residuals, command) for calibrated sets.
@@ -350,15 +441,17 @@ class Params:
         """``literature`` (default), ``calibrated``, or the path of a parameter YAML file."""
         key = str(name_or_path) if name_or_path is not None else "literature"
         path = PARAMETERS_DIR / f"{key}.yaml"
-        if not path.exists():
+        if not _exists(path):
             path = Path(key)
-            if not path.exists():
+            if not _exists(path):
                 known = sorted(p.stem for p in PARAMETERS_DIR.glob("*.yaml"))
                 raise InputError(
-                    f"--params {key}: no such parameter set; choose one of {', '.join(known)} "
-                    "or give a file path"
+                    f"--params {show(key)[1:-1]}: no such parameter set; choose one of "
+                    f"{', '.join(known)} or give a file path"
                 )
-        return cls.from_dict(_read_yaml(path), origin=str(path))
+        shown = safeyaml.show_path(path)
+        params = cls.from_dict(_read_yaml(path, "parameter set"), origin=shown)
+        return params if shown == str(path) else dataclasses.replace(params, path=str(path))
 
     @classmethod
     def from_dict(cls, data: Any, *, origin: str = "<dict>") -> Params:
@@ -367,18 +460,35 @@ class Params:
         names = [f.name for f in dataclasses.fields(cls) if f.name != "path"]
         _reject_unknown(data, names, origin, "")
         values = dict(data)
-        for key, choices in _CHOICES.items():
+        if "name" in values:
+            _check_text(values["name"], origin, "name", one_line=True)
+        if "description" in values:
+            _check_text(values["description"], origin, "description")
+        for key, choices in CHOICES.items():
             if key in values and values[key] not in choices:
                 raise InputError(
-                    f"{origin}: field '{key}' = {values[key]!r}: allowed {', '.join(choices)}"
+                    f"{origin}: field '{key}' = {show(values[key])}: allowed {', '.join(choices)}"
                 )
         if "velocity_scale" in values:
             values["velocity_scale"] = _check_number(
-                values["velocity_scale"], {"lo": 0.2, "hi": 5.0, "unit": "", "hint": None},
+                values["velocity_scale"], {"lo": VELOCITY_SCALE_RANGE[0], "hi": VELOCITY_SCALE_RANGE[1],
+                                           "unit": "", "hint": None},
                 origin, "velocity_scale")
+        if values.get("velocity_hold_deg_s") is not None:
+            values["velocity_hold_deg_s"] = _check_number(
+                values["velocity_hold_deg_s"], {"lo": 1.0, "hi": 3000.0, "unit": "deg/s",
+                                                "hint": None}, origin, "velocity_hold_deg_s")
+        for f in dataclasses.fields(cls):   # numeric fields declared with a range (_spec)
+            if f.metadata.get("lo") is not None and f.name in values:
+                num = _check_number(values[f.name], f.metadata, origin, f.name)
+                if f.metadata["kind"] is int and num != int(num):
+                    raise InputError(f"{origin}: field '{f.name}' = {num:g}: must be a whole "
+                                     f"number, {_range_text(f.metadata)}")
+                values[f.name] = f.metadata["kind"](num)
         for key in ("overrides", "provenance"):
             if not isinstance(values.get(key, {}), dict):
-                raise InputError(f"{origin}: field '{key}' must be a mapping")
+                raise InputError(f"{origin}: field '{key}' = {show(values[key])}: must be a mapping")
+        _check_overrides(values.get("overrides", {}), origin)
         return cls(path=origin, **values)
 
     def to_dict(self) -> dict:
@@ -394,30 +504,45 @@ class Params:
         return Params.from_dict({**self.to_dict(), **changes}, origin=self.path or self.name)
 
 
-def get_value(setup: Setup, params: Params, name: str) -> float:
-    """The value of a dotted athlete-file field, or of ``velocity_scale``, as a number.
-
-    ``environment.drag_area_m2: samozino`` gives the Samozino drag area it stands for.
-    """
-    if name == "velocity_scale":
-        return params.velocity_scale
-    section, _, field_name = name.partition(".")
-    if section not in SECTIONS:
-        raise InputError(f"unknown field '{name}'")
-    value = getattr(getattr(setup, section), field_name)
-    if isinstance(value, str):
-        from rcmodel.model.resistance import drag_area
-
-        return drag_area(setup)
-    return float(value)
+def _exists(path: Path) -> bool:
+    try:
+        return path.exists()
+    except (OSError, ValueError):  # a name too long, a NUL byte
+        return False
 
 
-def field_range(name: str) -> tuple[float, float]:
-    """Allowed (min, max) of a dotted athlete-file field, or of ``velocity_scale``."""
-    if name == "velocity_scale":
-        return 0.2, 5.0
-    section, _, field_name = name.partition(".")
-    meta = next(f for f in dataclasses.fields(SECTIONS[section]) if f.name == field_name).metadata
+def _check_overrides(overrides: dict, origin: str) -> None:
+    """Override keys are athlete-file field paths (text); values are checked like the file's."""
+    pairs = {f"{s}.{f.name}": isinstance(f.default, tuple) for s, k in SECTIONS.items()
+             for f in dataclasses.fields(k)}
+    for key in overrides:
+        if not isinstance(key, str):
+            raise InputError(f"{origin}: field 'overrides' has the key {show(key)}: keys must be "
+                             "dotted field names (text), e.g. athlete.strength_scale")
+        try:
+            path = fields.parse(key)
+        except InputError:
+            path = None
+        if path is None or path.dotted not in pairs:
+            close = difflib.get_close_matches(key[:100], list(pairs), n=1)
+            hint = f"; did you mean 'overrides.{close[0]}'?" if close else (
+                f"; sections: {', '.join(SECTIONS)}")
+            raise InputError(f"{origin}: unknown field 'overrides.{show(key)[1:-1]}'{hint}")
+        if path.index is not None and not pairs[path.dotted]:
+            raise InputError(f"{origin}: field 'overrides.{key}': {path.dotted} is a number, "
+                             "not a pair [a, b]; drop the index")
+    dataclasses.replace(Setup(name="overrides"), path=origin).replace(**overrides)
+
+
+def field_range(path: str) -> tuple[float, float]:
+    """Allowed (min, max) of an athlete-file field path (:mod:`rcmodel.inputs.fields`)."""
+    p = fields.parse(path)
+    if p.section not in SECTIONS:
+        raise InputError(f"unknown field '{path}'")
+    meta = next((f.metadata for f in dataclasses.fields(SECTIONS[p.section]) if f.name == p.name),
+                None)
+    if meta is None:
+        raise InputError(f"unknown field '{path}'")
     return meta["lo"], meta["hi"]
 
 

@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rcmodel.inputs.config import DATA_DIR, InputError
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import DATA_DIR
 
 REFERENCE_DIR = DATA_DIR / "reference"
 RACE_DATA = REFERENCE_DIR / "race_data.csv"

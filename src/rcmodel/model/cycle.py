@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rcmodel.inputs.choices import CHOICES
 from rcmodel.model import kinematics, strength
 from rcmodel.model.kinematics import STEP_RAD
 from rcmodel.model.resistance import energy_needed
@@ -95,24 +96,33 @@ def terms(setup, params, shoulder_x_m, shoulder_y_m, *, beta_rad=None, dtype=np.
     :func:`rcmodel.model.strength.for_setup`.
     """
     kin = kinematics.for_setup(setup, shoulder_x_m, shoulder_y_m, beta_rad=beta_rad,
-                               inc_form=params.inc_form, dtype=dtype)
+                               inc_form=params.inc_form, dtype=dtype,
+                               shoulder_x=params.shoulder_x)
     model = torque_model if torque_model is not None else strength.for_setup(setup, params)
     return terms_from_kinematics(kin, model, params.sign_rule,
                                  wheel_radius_m=setup.chair.wheel_radius_m,
-                                 velocity_scale=params.velocity_scale)
+                                 velocity_scale=params.velocity_scale,
+                                 push_direction=params.push_direction)
 
 
 def terms_from_kinematics(kin, model, sign_rule="concentric", *, wheel_radius_m,
-                          velocity_scale=1.0) -> CycleTerms:
-    """:class:`CycleTerms` from kinematics and a torque model (see module docstring)."""
+                          velocity_scale=1.0, push_direction="decreasing") -> CycleTerms:
+    """:class:`CycleTerms` from kinematics and a torque model (see module docstring).
+
+    ``push_direction="increasing"`` reads the rim the other way round (the hand moves towards
+    increasing alpha): every joint's direction of motion flips.
+    """
     dtype = kin.delta.dtype
-    if sign_rule not in ("concentric", "push"):
-        raise ValueError(f"sign_rule = {sign_rule!r}: allowed 'concentric' or 'push'")
+    for choice, name in (("sign_rule", sign_rule), ("push_direction", push_direction)):
+        if name not in CHOICES[choice]:   # parameter sets are validated: a programming error
+            raise ValueError(f"{choice} = {name!r}: allowed {', '.join(CHOICES[choice])}")
     # joint angles in the strength convention: shoulder flexion delta, elbow flexion pi - gamma
     q = (kin.delta, (np.pi - kin.gamma).astype(dtype))
     # dq/dalpha; the hand moves towards decreasing alpha, so q_dot = -dq/dalpha * v / R_wheel and
     # a joint flexes (positive direction) where dq/dalpha < 0
     dq = (kin.d_delta, -kin.d_gamma)
+    if push_direction == "increasing":
+        dq = (-dq[0], -dq[1])
     reach = kin.reachable
     per_joint = []
     for j in (strength.SHOULDER, strength.ELBOW):
@@ -145,6 +155,17 @@ def terms_from_kinematics(kin, model, sign_rule="concentric", *, wheel_radius_m,
     return CycleTerms(kin=kin, reach=kin.reachable, actuator=actuator, q=q, rate=rate,
                       speed_per_v=speed_per_v, amp=amp, vf_b=vf_b, vf_c=vf_c, model=model,
                       wheel_radius_m=wheel_radius_m)
+
+
+def scale_work(t: CycleTerms, factor) -> CycleTerms:
+    """Terms whose W(v) is ``factor`` (shape ``S``) times that of ``t`` at every speed.
+
+    The joint speeds are unchanged; only the work per step scales (``amp`` and ``rate``).
+    """
+    import dataclasses
+
+    f = np.asarray(factor, dtype=t.rate.dtype)[..., None, None]
+    return dataclasses.replace(t, rate=t.rate * f, amp=None if t.amp is None else t.amp * f)
 
 
 def _speeds(v_m_s):
@@ -202,8 +223,13 @@ def work_and_slope(t: CycleTerms, v_m_s):
     """
     bs, cs, k = t.solver_coefficients()
     n = bs.shape[:-2]
-    bs, cs, k = (a.reshape(*n, -1) for a in (bs, cs, k))
-    amp = t.amp.reshape(*n, -1)
+    return rational_work_and_slope(*(a.reshape(*n, -1) for a in (t.amp, bs, cs, k)), v_m_s)
+
+
+def rational_work_and_slope(amp, bs, cs, k, v_m_s, *, slope=True):
+    """(W(v), dW/dv or None) of the flattened coefficients (A, b s, c s, A s (b - c)) [..., i]
+    of :func:`work_and_slope`, summed over the last axis; ``v_m_s`` broadcasts against ``...``.
+    Float64 results."""
     v = np.asarray(v_m_s, float)[..., None].astype(bs.dtype)
     den = cs * v
     den += 1
@@ -212,11 +238,12 @@ def work_and_slope(t: CycleTerms, v_m_s):
     f += 1
     f *= den
     np.maximum(f, 0, out=f)
-    w = np.einsum("...i,...i->...", amp, f)
+    w = np.einsum("...i,...i->...", amp, f).astype(float)
+    if not slope:
+        return w, None
     den *= den
     den *= f > 0
-    slope = np.einsum("...i,...i->...", k, den)
-    return w.astype(float), slope.astype(float)
+    return w, np.einsum("...i,...i->...", k, den).astype(float)
 
 
 @dataclass(frozen=True)

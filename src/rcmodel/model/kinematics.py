@@ -1,6 +1,6 @@
 """Arm kinematics on the pushrim: the Annex formulas of Loiseau et al. (2022).
 
-Conventions (DESIGN.md): origin at the rear-wheel centre, +X forward, +Y up, angles counter-clockwise
+Conventions (ARCHITECTURE.md): origin at the rear-wheel centre, +X forward, +Y up, angles counter-clockwise
 from +X. The hand sits on the pushrim at absolute angle alpha + 90 deg (alpha = 0 is top dead centre,
 90 deg rear, 180 deg bottom, 270 deg front). Forward rolling turns the rim clockwise, so during a
 push the hand moves towards decreasing alpha at the wheel's angular speed v / R_wheel.
@@ -260,11 +260,17 @@ def contact_runs(alpha_deg, reachable) -> list[list[float]]:
 
 
 def for_setup(setup, shoulder_x_m, shoulder_y_m, *, beta_rad=None, inc_form="atan2",
-              dtype=np.float64, alpha_rad=ALPHA_RAD) -> ArmKinematics:
+              dtype=np.float64, alpha_rad=ALPHA_RAD, shoulder_x="forward") -> ArmKinematics:
     """:func:`arm` with lengths and limits taken from a :class:`rcmodel.inputs.config.Setup`.
 
     ``beta_rad`` defaults to the seat's torso angle (the long-distance model's fixed trunk).
+    ``shoulder_x="backward"`` reads the given X as counted backwards from the axle (the shoulder
+    sits at -X in our frame; a reading of the paper's labels, ``Params.shoulder_x``).
     """
+    if shoulder_x == "backward":
+        shoulder_x_m = -np.asarray(shoulder_x_m, dtype=float)
+    elif shoulder_x != "forward":
+        raise ValueError(f"shoulder_x = {shoulder_x!r}: allowed 'forward' or 'backward'")
     a, c, lim = setup.athlete, setup.chair, setup.limits
     beta = np.deg2rad(setup.seat.torso_deg) if beta_rad is None else beta_rad
     return arm(
@@ -276,3 +282,22 @@ def for_setup(setup, shoulder_x_m, shoulder_y_m, *, beta_rad=None, inc_form="ata
         torso_limits_rad=tuple(np.deg2rad(lim.torso_deg)),
         alpha_rad=alpha_rad, inc_form=inc_form, dtype=dtype,
     )
+
+
+def contact_window_deg(reachable, alpha_label="ours") -> tuple[float, float]:
+    """(from, to) of the contact window [deg], as :func:`contact_runs` reports it (first run's start,
+    last run's end; NaN when the hand never holds the rim).
+
+    ``alpha_label="along_push"`` gives it in a frame whose alpha counts from the top along the
+    push, alpha' = 360 - alpha (our push runs towards decreasing alpha): our 100-290 deg is
+    that frame's 70-260 deg.
+    """
+    runs = contact_runs(ALPHA_DEG, reachable)
+    if not runs:
+        return float("nan"), float("nan")
+    start, end = runs[0][0], runs[-1][1]
+    if alpha_label == "along_push":
+        return (360.0 - end) % 360.0, (360.0 - start) % 360.0
+    if alpha_label != "ours":
+        raise ValueError(f"alpha_label = {alpha_label!r}: allowed 'ours' or 'along_push'")
+    return start, end

@@ -71,9 +71,13 @@ def drag_area(setup) -> float:
     return float(env.drag_area_m2)
 
 
-def cycle_distance(wheel_diameter_m):
-    """Distance travelled in one push cycle (one wheel revolution), pi D_wheel [m]."""
-    return np.pi * wheel_diameter_m
+def cycle_distance_m(setup) -> float:
+    """Distance of one push cycle, one revolution of the rear wheel, pi D_wheel [m] (sec. 2.1).
+
+    The one definition of the cycle length: the resistances (E_n per cycle), the sprint's cycle
+    count and the push frequency all use it.
+    """
+    return float(np.pi * setup.chair.wheel_diameter_mm / 1000.0)
 
 
 def energy_needed_coefficients(setup) -> tuple[float, float]:
@@ -83,7 +87,7 @@ def energy_needed_coefficients(setup) -> tuple[float, float]:
     """
     env = setup.environment
     m, g = setup.total_mass_kg, env.gravity_m_s2
-    dist = cycle_distance(setup.chair.wheel_diameter_mm / 1000.0)
+    dist = cycle_distance_m(setup)
     e0 = env.rolling_coefficient * m * g * dist
     e2 = (env.rolling_coefficient_v2_s2_m2 * m * g
           + 0.5 * env.air_density_kg_m3 * drag_area(setup)) * dist

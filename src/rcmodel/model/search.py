@@ -11,13 +11,70 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rcmodel import paper
+from rcmodel.errors import InputError
+
+#: Most arm-model evaluations one command may ask for: a map or the long-distance search counts
+#: positions x alpha steps (about 1e6 per second on one core of the reference machine, so this is
+#: about 90 s); the sprint search counts positions x torso angles x (alpha steps + cycles).
+MAX_GRID_WORK = 100_000_000
+MAX_SPRINT_WORK = 400_000_000
+
+
+def grid_size(lo, hi, step) -> int:
+    """Number of points of :func:`grid_mm` (without building the grid)."""
+    if step <= 0 or hi < lo:
+        raise ValueError(f"grid {lo}..{hi} step {step}: needs step > 0 and lo <= hi")
+    return int(np.floor((hi - lo) / step + 1e-9)) + 1
+
+
+@dataclass(frozen=True)
+class SearchGrids:
+    """The grids of a study's searches: shoulder and pelvis (coarse, fine) steps, the map step [mm]
+    and whether a continuous refinement follows the fine grid."""
+
+    long_steps_mm: tuple[float, float]
+    sprint_steps_mm: tuple[float, float]
+    map_step_mm: float
+    refine: bool = True
+
+
+#: The paper's grids (sec. 3.1): 20 mm then 2 mm, for both models; the good region on a 10 mm map.
+PAPER_GRIDS = SearchGrids(long_steps_mm=(paper.LONG_COARSE_STEP_MM, paper.LONG_FINE_STEP_MM),
+                          sprint_steps_mm=(paper.LONG_COARSE_STEP_MM, paper.LONG_FINE_STEP_MM),
+                          map_step_mm=10.0)
+#: The one "quick" setting (``--quick``, book pages that must stay light, tests): shoulder 20 then
+#: 5 mm, pelvis 50 then 10 mm, each refined continuously, map at 20 mm. Positions come out good to
+#: a few mm, enough for the studies' 20 mm tolerance on positions.
+QUICK_GRIDS = SearchGrids(long_steps_mm=(20.0, 5.0), sprint_steps_mm=(50.0, 10.0), map_step_mm=20.0)
+
+
+def grids(quick: bool = False) -> SearchGrids:
+    """:data:`QUICK_GRIDS` if ``quick`` else :data:`PAPER_GRIDS`."""
+    return QUICK_GRIDS if quick else PAPER_GRIDS
+
 
 def grid_mm(lo, hi, step):
     """Grid points lo, lo + step, ... <= hi [mm] (inclusive, robust to rounding)."""
-    if step <= 0 or hi < lo:
-        raise ValueError(f"grid {lo}..{hi} step {step}: needs step > 0 and lo <= hi")
-    n = int(np.floor((hi - lo) / step + 1e-9)) + 1
-    return lo + step * np.arange(n)
+    return lo + step * np.arange(grid_size(lo, hi, step))
+
+
+def search_positions(x_mm, y_mm, steps_mm) -> int:
+    """Most positions :func:`coarse_to_fine` evaluates on its grids: the coarse one plus the fine one."""
+    s0, s1 = steps_mm
+    fine_side = int(np.floor(2 * s0 / s1 + 1e-9)) + 1
+    return (grid_size(*x_mm, s0) * grid_size(*y_mm, s0)
+            + min(grid_size(*x_mm, s1), fine_side) * min(grid_size(*y_mm, s1), fine_side))
+
+
+def check_work(option: str, value, positions: int, per_position: int, what: str,
+               limit: int = MAX_GRID_WORK) -> None:
+    """Refuse a grid whose work (positions x evaluations per position) exceeds ``limit``."""
+    work = positions * per_position
+    if work > limit:
+        raise InputError(f"{option} = {value}: {positions} positions x {per_position} ({what}) "
+                         f"= {work:.3g} evaluations; allowed at most {limit:.3g} (use a coarser "
+                         "step or a smaller box)")
 
 
 @dataclass(frozen=True)
@@ -27,6 +84,34 @@ class SearchResult:
     coarse: tuple[float, float, float]
     fine: tuple[float, float, float]
     refined: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """Best position of each search stage, for either race model.
+
+    ``coarse``, ``fine`` and ``refined`` are JSON-ready dicts: the position (``shoulder_mm`` for
+    the long-distance model, ``pelvis_mm`` for the sprint) and the objective with its unit in the
+    key (``v_max_m_s``; ``t_100m_s`` and ``t_s``). ``box_mm`` is the search box and ``at_edge``
+    says whether the refined best lies on its boundary (the unconstrained optimum is then outside
+    the box).
+    """
+
+    coarse: dict
+    fine: dict
+    refined: dict
+    box_mm: dict
+    at_edge: bool
+
+
+def optimum(result: SearchResult, pack, x_mm, y_mm, *, key: str, tol_mm: float = 1e-6) -> Optimum:
+    """:class:`Optimum` of a :func:`coarse_to_fine` result; ``pack(point) -> dict`` per stage."""
+    refined = pack(result.refined)
+    bx, by = refined[key]
+    edge = (abs(bx - x_mm[0]) < tol_mm or abs(bx - x_mm[1]) < tol_mm
+            or abs(by - y_mm[0]) < tol_mm or abs(by - y_mm[1]) < tol_mm)
+    return Optimum(coarse=pack(result.coarse), fine=pack(result.fine), refined=refined,
+                   box_mm={"x": list(x_mm), "y": list(y_mm)}, at_edge=bool(edge))
 
 
 def _best(values, xs, ys, maximise):

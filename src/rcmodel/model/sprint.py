@@ -9,7 +9,7 @@ travels d = pi D_wheel per cycle whatever its speed, so a race of length L has e
 N = ceil(L / d) cycles (46 for 100 m with the paper's 700 mm wheel). The loop over cycles is
 therefore bounded by construction; it can never run forever.
 
-Energy (DESIGN.md): the speed is constant within a cycle (paper sec. 2.2) and
+Energy (ARCHITECTURE.md, book methods page): the speed is constant within a cycle (paper sec. 2.2) and
 
 .. math:: \\tfrac12 m v_{k+1}^2 = \\tfrac12 m v_k^2 + W(v_k) - E_n(v_k),\\qquad v_0 = 0,
 
@@ -25,7 +25,7 @@ Start rule (``params.start_rule``; the paper gives only "speed constant during o
     heavily in W(0), whatever beta) and it is timed at uniform acceleration from 0 to v_1,
     t_0 = 2 d / v_1 (a cycle timed at its own constant speed v_0 = 0 would last forever). Every
     later cycle runs at its constant speed: dt_k = d / v_k, the speed stepping to v_{k+1} at the end
-    of the cycle. This is DESIGN.md's rule, the literal reading of the paper for every cycle but the
+    of the cycle. This is the project's default, the literal reading of the paper for every cycle but the
     first.
 ``trapezoid``
     every cycle is timed with its mean speed, dt_k = 2 d / (v_k + v_{k+1}) (speed linear in time
@@ -67,8 +67,11 @@ and beta are the same floats as evaluating every beta at every step.
 
 A seat where the hand cannot hold the rim at any beta, where the push from rest cannot overcome
 rolling resistance, or where the chair stops later, gives reason ``no_reach``, ``too_weak`` or
-``stalled`` (and an infinite time) in :func:`simulate_many`; :func:`simulate` raises
-:class:`rcmodel.inputs.config.InputError` with a one-line message.
+``stalled`` (and an infinite time) in :func:`simulate_many`; :func:`simulate` returns a result
+with that ``reason`` and a one-line ``message``. These are model outcomes, not input errors.
+
+The torso search itself (which beta each cycle takes, exactly and fast) lives in
+:mod:`rcmodel.model.torso_search`.
 """
 
 from __future__ import annotations
@@ -78,24 +81,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rcmodel import chunks
-from rcmodel.inputs.config import InputError
-from rcmodel.inputs.reference import race_data as reference_data  # noqa: F401  (rcmodel.model.sprint.reference_data)
+from rcmodel import chunks, errors
+from rcmodel.errors import InputError
+from rcmodel.inputs import choices
 from rcmodel.model import cycle, kinematics, search, strength
 from rcmodel.model.kinematics import STEP_RAD
-from rcmodel.model.resistance import energy_needed_coefficients
+from rcmodel.model.resistance import cycle_distance_m, energy_needed_coefficients
+from rcmodel.model.torso_search import BestTorsoPerCycle, BestTorsoPerStep, CycleRows
 
-REASONS = {"": "ok",
-           "no_reach": "the hand cannot hold the rim at any alpha for any torso angle",
-           "too_weak": "the push from rest cannot overcome rolling resistance",
-           "stalled": "the chair stops: a push cycle gives less than the resistance takes"}
-
-TORSO_RULES = ("cycle", "step", "fixed")
-START_RULES = ("static", "trapezoid")
+#: Reason codes of :class:`SprintMap` and :class:`SprintResult` (:data:`rcmodel.errors.REASONS`).
+REASONS = errors.REASONS
 MAX_DISTANCE_M = 10000.0
 #: Pelvis positions per kinematics sub-block (short arrays stay in cache).
 TERMS_BLOCK = 8
-_TINY = np.nextafter(0.0, 1.0)        # the smallest positive float64
 
 #: Search box of :func:`optimise` [mm] (X_pelvis backwards from the rear axle, Y_pelvis up). It holds
 #: the paper's first position (100, 50) and its optimum (386, 386) with >= 50 mm on every side:
@@ -110,11 +108,6 @@ def torso_grid_deg(setup) -> np.ndarray:
     """The 1 deg beta grid inside ``limits.torso_deg``: lo, lo + 1, ... <= hi [deg]."""
     lo, hi = setup.limits.torso_deg
     return lo + np.arange(int(math.floor(hi - lo + 1e-9)) + 1, dtype=float)
-
-
-def cycle_distance_m(setup) -> float:
-    """Distance of one push cycle, pi D_wheel [m]."""
-    return math.pi * setup.chair.wheel_diameter_mm / 1000.0
 
 
 def cycle_count(distance_m: float, cycle_m: float) -> int:
@@ -132,297 +125,7 @@ def _check_distance(distance_m) -> float:
 def _rules(params, torso_rule, start_rule):
     torso = torso_rule or params.torso_rule
     start = start_rule or params.start_rule
-    if torso not in TORSO_RULES:
-        raise InputError(f"torso_rule = {torso!r}: allowed {', '.join(TORSO_RULES)}")
-    if start not in START_RULES:
-        raise InputError(f"start_rule = {start!r}: allowed {', '.join(START_RULES)}")
-    return torso, start
-
-
-# --------------------------------------------------------------------------------------------
-# W(v) for many (pelvis, beta) rows
-# --------------------------------------------------------------------------------------------
-
-class _Rows:
-    """Cycle terms of the (pelvis, beta) rows of one block, packed for repeated W(v).
-
-    ``parts`` are :class:`rcmodel.model.cycle.CycleTerms` of consecutive pelvis sub-blocks, each of
-    shape (pelvis, beta). Separable models: (R, K) arrays ``A`` (amp), ``BS`` (b s) and ``CS``
-    (c s) over the entries (alpha step x joint) where some row of the sub-block does work, zero
-    padded, so W(v) = sum A max(0, (1 + BS v) / (1 + CS v)) row by row.
-    Table models and the ``step`` rule (which packs its own (alpha, beta) entries,
-    :class:`_StepRule`) use the unpacked terms ``t``, kept when the block is a single part.
-    """
-
-    def __init__(self, parts, n_beta: int, *, pack=True):
-        parts = list(parts)
-        self.t = parts[0] if len(parts) == 1 else None
-        self.B = n_beta
-        self.reach_any = np.concatenate(
-            [p.reach.any(axis=-1).reshape(-1, n_beta) for p in parts], axis=0)
-        self.P = self.reach_any.shape[0]
-        model = parts[0].model
-        self.separable = model.separable
-        # W(v) is non-increasing in v when every velocity factor is (b <= c): bounds are valid
-        self.monotone = bool(self.separable and np.all(model.vf_b <= model.vf_c))
-        self.packed = bool(pack and self.separable)
-        if not self.packed:
-            if self.t is None:
-                raise ValueError("unpacked rows need a single part")
-            return
-        packed = [self._pack(p) for p in parts]
-        K = max(a.shape[1] for a, _, _ in packed)
-        R = self.P * n_beta
-        dtype = parts[0].amp.dtype
-        self.A, self.BS, self.CS = (np.zeros((R, K), dtype) for _ in range(3))
-        i = 0
-        for a, bs, cs in packed:
-            n, k = a.shape
-            self.A[i:i + n, :k], self.BS[i:i + n, :k], self.CS[i:i + n, :k] = a, bs, cs
-            i += n
-
-    @staticmethod
-    def _pack(t):
-        """(A, BS, CS) of one part, cropped to the entries where some row does work.
-
-        Cropping the columns no row of the sub-block uses (about a third, the no-contact range)
-        costs one pass; packing every row to its own entries costs more than it saves.
-        """
-        n = t.amp.shape[-2] * t.amp.shape[-1]
-        amp = t.amp.reshape(-1, n)
-        s = t.speed_per_v.reshape(-1, n)
-        cols = np.flatnonzero((amp > 0).any(axis=0))
-        if cols.size == 0:
-            cols = np.zeros(1, dtype=np.intp)
-        return (amp[:, cols], (t.vf_b.reshape(-1, n) * s)[:, cols],
-                (t.vf_c.reshape(-1, n) * s)[:, cols])
-
-    def work(self, rows, v):
-        """W [J] of ``rows`` (indices into pelvis * B + beta, or None for all) at speeds ``v``."""
-        v = np.asarray(v, float)
-        if not self.packed:
-            sub = self.t if rows is None else self.t.take(rows)
-            return np.asarray(cycle.work(sub, v.reshape(sub.shape)), float).reshape(-1)
-        if not np.any(v):                 # from rest every velocity factor is 1: W(0) = sum A
-            return (self.A if rows is None else self.A[rows]).sum(axis=1, dtype=float)
-        if rows is None:
-            A, BS, CS = self.A, self.BS, self.CS
-        else:
-            A, BS, CS = self.A[rows], self.BS[rows], self.CS[rows]
-        x = v.astype(A.dtype)[:, None]
-        num = BS * x
-        num += 1
-        den = CS * x
-        den += 1
-        num /= den
-        np.maximum(num, 0, out=num)
-        return np.einsum("ij,ij->i", A, num).astype(float)
-
-    def steps(self, rows, v):
-        """Step energies [J] of ``rows`` (array, any shape) at speeds ``v`` (same shape)."""
-        sub = self.t.take(np.asarray(rows))
-        return cycle.step_energy(sub, np.asarray(v, float))
-
-
-class _CycleRule:
-    """Best beta per cycle, exact branch and bound over the beta rows (module docstring)."""
-
-    def __init__(self, rows: _Rows, betas_deg):
-        self.rows, self.betas = rows, np.asarray(betas_deg, float)
-        P, B = rows.P, rows.B
-        self.U = np.full((P, B), np.inf)     # W at speed vU (an upper bound at any v >= vU)
-        self.vU = np.zeros((P, B))
-        self.best = np.zeros(P, dtype=np.intp)
-        self.evaluations = 0
-
-    def __call__(self, idx, v):
-        rows, B = self.rows, self.rows.B
-        n = idx.size
-        ar = np.arange(n)
-        if not rows.monotone or B == 1:
-            w = rows.work((idx[:, None] * B + np.arange(B)).reshape(-1), np.repeat(v, B))
-            self.evaluations += w.size
-            U = w.reshape(n, B)
-            j = np.argmax(U, axis=1)
-            return U[ar, j], self.betas[j]
-        best = self.best[idx]
-        wb = rows.work(idx * B + best, v)
-        U, vU = self.U[idx], self.vU[idx]
-        U[ar, best] = wb
-        vU[ar, best] = v
-        need = (U >= wb[:, None]) | (vU > v[:, None])
-        need[ar, best] = False
-        pi, bj = np.nonzero(need)
-        if pi.size:
-            U[pi, bj] = rows.work(idx[pi] * B + bj, v[pi])
-            vU[pi, bj] = v[pi]
-        self.evaluations += n + pi.size
-        j = np.argmax(U, axis=1)
-        self.U[idx], self.vU[idx], self.best[idx] = U, vU, j
-        return U[ar, j], self.betas[j]
-
-
-class _StepRule:
-    """Best beta per 1 deg step: W = sum_alpha max_beta Delta W (module docstring).
-
-    Separable models with falling velocity factors (``rows.monotone``): exact branch and bound per
-    (pelvis, alpha) group. The (alpha, beta) entries where some joint does work are packed once,
-    sorted by pelvis, alpha and beta (an entry without work gives Delta W = 0 at every speed). Each
-    cycle evaluates every group's previous best entry, then only the entries whose bound ``U``
-    (Delta W at an earlier, lower speed) reaches that value; a position whose speed fell has all
-    its entries evaluated. Delta W uses the float64 operations of
-    :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly), ties go to the lowest beta as
-    with ``np.argmax``, and the maxima are summed over a dense (pelvis, alpha) array, so W and beta
-    are the same floats as :meth:`_brute`, the plain search used for the other models.
-    ``evaluations`` counts the Delta W entries computed.
-    """
-
-    def __init__(self, rows: _Rows, betas_deg):
-        self.rows, self.betas = rows, np.asarray(betas_deg, float)
-        self.evaluations = 0
-        self.fast = rows.monotone
-        if self.fast:
-            self._pack(rows.t)
-
-    def _pack(self, t):
-        P, B = self.rows.P, self.rows.B
-        n = t.amp.shape[-2]
-        self.n = n
-
-        amp = t.amp.reshape(P, B, n, 2)
-        work = (amp[..., 0] > 0) | (amp[..., 1] > 0)
-        k = np.flatnonzero(np.ascontiguousarray(work.transpose(0, 2, 1)))   # (pelvis, alpha, beta)
-        q, b = np.divmod(k, B)
-        p, a = np.divmod(q, n)
-        f = (p * B + b) * n + a                                   # entry -> (pelvis, beta, alpha)
-        # (8, entries) in the terms' precision: s, b, c and amp of both joints
-        self.C = C = np.empty((8, f.size), t.amp.dtype)
-        for i, x in enumerate((t.speed_per_v, t.vf_b, t.vf_c, t.amp)):
-            x = x.reshape(-1, 2)
-            C[2 * i], C[2 * i + 1] = x[:, 0].take(f), x[:, 1].take(f)
-        self.beta_of = self.betas[b]
-        g = p * n + a
-        first = np.ones(g.size, dtype=bool)
-        first[1:] = g[1:] != g[:-1]
-        self.gs = np.flatnonzero(first)              # first entry of each (pelvis, alpha) group
-        self.ge = np.cumsum(first) - 1               # group of each entry
-        self.pe = p                                  # position (local index) of each entry
-        self.gp, self.ga = p[self.gs], a[self.gs]    # position and alpha step of each group
-        self.best = self.gs.copy()                   # entry of each group's best beta so far
-        self.Cb = C.take(self.best, axis=1).astype(float)   # its coefficients
-        self.gflat = self.gp * n + self.ga           # group -> (position, alpha) flat index
-        self.U = np.full(g.size, np.inf)             # Delta W at a speed <= vprev: a bound
-        self.vprev = np.zeros(P)                     # speed of the previous call, per position
-        self.pos = np.arange(P)                      # the positions the arrays hold
-
-    def _restrict(self, idx):
-        """Drop the positions not in ``idx`` (a subset of ``self.pos``) from the packed arrays."""
-        keep = np.isin(self.pos, idx)
-        ek, gk = keep[self.pe], keep[self.gp]
-        new_p = np.cumsum(keep) - 1
-        new_e = np.cumsum(ek) - 1
-        new_g = np.cumsum(gk) - 1
-        self.C = self.C.compress(ek, axis=1)
-        self.beta_of, self.U = self.beta_of[ek], self.U[ek]
-        self.ge = new_g[self.ge[ek]]
-        self.pe = new_p[self.pe[ek]]
-        self.best, self.Cb = new_e[self.best[gk]], self.Cb.compress(gk, axis=1)
-        self.gs, self.gp, self.ga = new_e[self.gs[gk]], new_p[self.gp[gk]], self.ga[gk]
-        self.gflat = self.gp * self.n + self.ga
-        self.vprev, self.pos = self.vprev[keep], self.pos[keep]
-
-    def _set_best(self, best):
-        """New best entry per group; ``Cb`` keeps their coefficients (copied where it changed)."""
-        changed = np.flatnonzero(best != self.best)
-        if changed.size:
-            self.Cb[:, changed] = self.C.take(best[changed], axis=1)
-        self.best = best
-
-    def _delta_w(self, e, v, c=None):
-        """Delta W of entries ``e`` (coefficients ``c``) at speeds ``v``, float64 as in
-        :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly)."""
-        if c is None:
-            c = self.C.take(e, axis=1).astype(float, copy=False)
-        x = c[0:2] * v
-        den = c[4:6] * x
-        den += 1
-        num = c[2:4] * x
-        num += 1
-        num /= den
-        np.maximum(num, 0, out=num)
-        num *= c[6:8]
-        return num[0] + num[1]
-
-    def __call__(self, idx, v):
-        """(W, beta) of the positions ``idx`` at speeds ``v``; ``idx`` are the positions still
-        racing, so each call's are a subset of the previous call's (:func:`_race`)."""
-        if not self.fast:
-            return self._brute(idx, v)
-        v = np.asarray(v, float)
-        if idx.size != self.pos.size:
-            self._restrict(idx)
-        U, ge, best = self.U, self.ge, self.best
-        m = idx.size
-        if not U.size:
-            return np.zeros(m), np.full(m, np.nan)
-        if not v.any():                   # from rest every velocity factor is 1: Delta W = sum A
-            U[:] = self.C[6].astype(float) + self.C[7]
-            self.evaluations += U.size
-            gmax = np.maximum.reduceat(U, self.gs)
-            at = np.flatnonzero(U == gmax[ge])             # first entry at the maximum
-            head = np.ones(at.size, dtype=bool)
-            head[1:] = ge[at[1:]] != ge[at[:-1]]
-            best = at[head]
-            self._set_best(best)
-        else:
-            wb = self._delta_w(None, v[self.gp], self.Cb)
-            U[best] = wb
-            # entries that may beat or tie the best (a tie at a lower beta takes the argmax;
-            # ties at 0 give nothing, so a group at 0 only needs the entries still above 0)
-            need = U >= np.maximum(wb, _TINY)[ge]
-            fell = v < self.vprev         # bounds from a higher speed are not bounds: redo all
-            if fell.any():
-                need |= fell[self.pe]
-            need[best] = False
-            e = np.flatnonzero(need)
-            self.evaluations += best.size + e.size
-            gmax = wb
-            if e.size:
-                we = self._delta_w(e, v[self.pe[e]])
-                U[e] = we
-                # group maxima and their first (lowest-beta) entries, as np.argmax over beta
-                ge_e = ge[e]
-                gmax = wb.copy()
-                np.maximum.at(gmax, ge_e, we)
-                top = we == gmax[ge_e]
-                best = np.where(wb == gmax, best, U.size)
-                np.minimum.at(best, ge_e[top], e[top])
-                self._set_best(best)
-        self.vprev = v.copy()             # every bound in U is now from a speed <= v
-        # the maxima on a dense (position, alpha) grid, summed as the plain search sums them
-        dense = np.zeros((2, m * self.n))
-        dense[0, self.gflat] = gmax
-        dense[1, self.gflat] = gmax * self.beta_of[best]
-        w, wbeta = dense.reshape(2, m, self.n).sum(axis=-1)
-        return w, np.divide(wbeta, w, out=np.full(m, np.nan), where=w > 0)
-
-    def _brute(self, idx, v):
-        """Every beta at every step (table models, or velocity factors that may rise)."""
-        B = self.rows.B
-        rr = idx[:, None] * B + np.arange(B)
-        step = self.rows.steps(rr, np.broadcast_to(v[:, None], rr.shape))   # (n, B, 360)
-        self.evaluations += step.size
-        j = np.argmax(step, axis=1)
-        smax = np.take_along_axis(step, j[:, None, :], axis=1)[:, 0, :]
-        w = smax.sum(axis=-1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            beta = (smax * self.betas[j]).sum(axis=-1) / w
-        return w, np.where(w > 0, beta, np.nan)
-
-    def steps(self, idx, v):
-        B = self.rows.B
-        rr = idx[:, None] * B + np.arange(B)
-        return self.rows.steps(rr, np.broadcast_to(v[:, None], rr.shape)).max(axis=1)
+    return choices.check("torso_rule", torso), choices.check("start_rule", start)
 
 
 # --------------------------------------------------------------------------------------------
@@ -437,7 +140,7 @@ class _Race:
     W: np.ndarray
     beta: np.ndarray
     reason: np.ndarray
-    rows: _Rows
+    rows: CycleRows
     rule: object
     betas_deg: np.ndarray
 
@@ -459,8 +162,8 @@ def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERM
         parts.append(cycle.terms(setup, params, sx, sy,
                                  beta_rad=np.broadcast_to(beta_rad, sx.shape), dtype=dtype,
                                  torque_model=model))
-    rows = _Rows(parts, betas.size, pack=pack)
-    rule = _StepRule(rows, betas) if torso_rule == "step" else _CycleRule(rows, betas)
+    rows = CycleRows(parts, betas.size, pack=pack)
+    rule = BestTorsoPerStep(rows, betas) if torso_rule == "step" else BestTorsoPerCycle(rows, betas)
     e0, e2 = energy_needed_coefficients(setup)
     m = setup.total_mass_kg
     v = np.zeros((P, n_cycles + 1))
@@ -589,7 +292,7 @@ def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, to
 # --------------------------------------------------------------------------------------------
 
 def time_key(distance_m: float) -> str:
-    """JSON key of the race time: ``t_100m_s`` for 100 m (DESIGN.md), ``t_{L}m_s`` otherwise."""
+    """JSON key of the race time: ``t_100m_s`` for 100 m (CLI contract), ``t_{L}m_s`` otherwise."""
     return f"t_{distance_m:g}m_s".replace(".", "p")
 
 
@@ -603,9 +306,28 @@ class SprintResult:
     start_rule: str
     mass_kg: float
     cycle_m: float
-    table: object          # pandas.DataFrame, one row per cycle
+    table: object          # pandas.DataFrame, one row per cycle (empty when there is no race)
     trace_table: object    # pandas.DataFrame, speed breakpoints (t_s, distance_m, v_m_s)
     summary: dict
+    #: '' for a race, else a code of :data:`REASONS` (a model outcome, not an input error).
+    reason: str = ""
+    #: one line saying why there is no race ('' for a race).
+    message: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """Whether the chair finished the race (``reason == ''``)."""
+        return not self.reason
+
+    @property
+    def t_s(self) -> float:
+        """Race time [s]; infinite when there is no race."""
+        return float(self.summary["t_s"]) if self.ok else math.inf
+
+    @property
+    def v_max_m_s(self) -> float:
+        """Highest speed of the race [m/s]; NaN when there is no race."""
+        return float(self.summary["v_max_m_s"]) if self.ok else math.nan
 
     def trace(self):
         """Speed against time and distance at the breakpoints of the model's speed profile.
@@ -616,8 +338,36 @@ class SprintResult:
         return self.trace_table
 
     def to_dict(self) -> dict:
-        """JSON-ready result; keys follow DESIGN.md ({"pelvis_mm", "t_100m_s", ...})."""
+        """JSON-ready result (ARCHITECTURE.md): ``{"pelvis_mm", "t_100m_s", ...}`` for a race,
+        ``{"pelvis_mm", "error"}`` (the one-line :attr:`message`) when there is none."""
         return dict(self.summary)
+
+
+def _no_race(setup, race, where, torso, e0, px, py, distance_m, start, d) -> SprintResult:
+    """The :class:`SprintResult` of a seat that gives no race, with its one-line message."""
+    import pandas as pd
+
+    reason = str(race.reason[0])
+    if reason == "no_reach":
+        lo, hi = setup.limits.torso_deg
+        span = (f"torso angle {setup.seat.torso_deg:g} deg (seat.torso_deg)" if torso == "fixed"
+                else f"any torso angle in limits.torso_deg [{lo:g}, {hi:g}] deg")
+        message = (f"{where}: the hand cannot hold the rim at {span}; no propulsion, "
+                   "move the pelvis closer to the wheel")
+    elif reason == "too_weak":
+        message = (f"{where}: the push from rest gives W(0) = {race.W[0, 0]:.3g} J per "
+                   f"cycle, not more than rolling resistance's {e0:.3g} J; the chair cannot start")
+    else:
+        k = int(np.flatnonzero(race.v[0, 1:] == 0)[0])
+        message = (f"{where}: the chair stops in cycle {k + 1}: the push gives less "
+                   "than the resistance takes")
+    pelvis_mm = [round(px * 1000, 6), round(py * 1000, 6)]
+    return SprintResult(pelvis_mm=(px * 1000, py * 1000), distance_m=distance_m, torso_rule=torso,
+                        start_rule=start, mass_kg=setup.total_mass_kg, cycle_m=d,
+                        table=pd.DataFrame(),
+                        trace_table=pd.DataFrame(columns=["t_s", "distance_m", "v_m_s"]),
+                        summary={"pelvis_mm": pelvis_mm, "error": message}, reason=reason,
+                        message=message)
 
 
 def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, *,
@@ -650,7 +400,10 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     ``cycle_fraction``
         share of the cycle inside the race (1 except the last).
 
-    Raises :class:`rcmodel.inputs.config.InputError` when the seat gives no race (module docstring).
+    A seat that gives no race (the hand cannot hold the rim, the chair cannot start or stops) is
+    a model outcome, not an input error: the result then has ``reason`` (:data:`REASONS`) and a
+    one-line ``message``, an empty table and trace, and ``summary == {"pelvis_mm", "error"}``.
+    Bad options (distance, rule names) raise :class:`rcmodel.errors.InputError`.
     """
     import pandas as pd
 
@@ -666,20 +419,8 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     where = f"pelvis ({px * 1000:g}, {py * 1000:g}) mm"
     reason = str(race.reason[0])
     e0, e2 = energy_needed_coefficients(setup)
-    if reason == "no_reach":
-        lo, hi = setup.limits.torso_deg
-        span = (f"torso angle {setup.seat.torso_deg:g} deg (seat.torso_deg)" if torso == "fixed"
-                else f"any torso angle in limits.torso_deg [{lo:g}, {hi:g}] deg")
-        raise InputError(f"{where}: the hand cannot hold the rim at {span}; no propulsion, "
-                         "move the pelvis closer to the wheel")
-    if reason == "too_weak":
-        raise InputError(f"{where}: the push from rest gives W(0) = {race.W[0, 0]:.3g} J per "
-                         f"cycle, not more than rolling resistance's {e0:.3g} J; the chair "
-                         "cannot start")
-    if reason == "stalled":
-        k = int(np.flatnonzero(race.v[0, 1:] == 0)[0])
-        raise InputError(f"{where}: the chair stops in cycle {k + 1}: the push gives less "
-                         "than the resistance takes")
+    if reason:
+        return _no_race(setup, race, where, torso, e0, px, py, distance_m, start, d)
     t_end, t_fin, v_f, v_max, u, w = _timing(race.v, race.reason, distance_m, d, start)
     v = race.v[0]
     vk = v[:-1]
@@ -745,20 +486,9 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
 # Pelvis optimisation
 # --------------------------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class Optimum:
-    """Best pelvis of each search stage: ``{"pelvis_mm": [x, y], "t_100m_s": t, ...}``."""
-
-    coarse: dict
-    fine: dict
-    refined: dict
-    box_mm: dict
-    at_edge: bool
-
-
 def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
              steps_mm=(20.0, 2.0), distance_m=100.0, refine=True, torso_rule=None,
-             start_rule=None) -> Optimum:
+             start_rule=None) -> search.Optimum:
     """The paper's coarse-to-fine search of the pelvis for the shortest race time.
 
     A ``steps_mm[0]`` grid over the box (:data:`SEARCH_BOX_MM` by default: it contains the paper's
@@ -788,10 +518,4 @@ def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
         return {"pelvis_mm": [float(p[0]), float(p[1])], key: t, "t_s": t,
                 "v_max_m_s": float(res.v_max_m_s)}
 
-    refined = pack(r.refined)
-    bx, by = refined["pelvis_mm"]
-    tol = 1e-6
-    edge = (abs(bx - x_mm[0]) < tol or abs(bx - x_mm[1]) < tol or abs(by - y_mm[0]) < tol
-            or abs(by - y_mm[1]) < tol)
-    return Optimum(coarse=pack(r.coarse), fine=pack(r.fine), refined=refined,
-                   box_mm={"x": list(x_mm), "y": list(y_mm)}, at_edge=bool(edge))
+    return search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")

@@ -39,13 +39,15 @@ Positive directions are flexion for both joints.
 
 from __future__ import annotations
 
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
-from rcmodel.inputs.config import DATA_DIR, InputError
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import DATA_DIR
+from rcmodel.inputs.safeyaml import read_bounded, show, show_path
 
 STRENGTH_DIR = DATA_DIR / "strength"
 GRAVITY_M_S2 = 9.81
@@ -129,10 +131,13 @@ class TorqueModel:
     vf_c: np.ndarray | None = None
     table: tuple | None = None
     source: str = ""
+    #: Above this joint speed [rad/s] the velocity factor is held at its value there instead of
+    #: falling further (None: not held). A held model is solved like a table model.
+    omega_hold_rad_s: float | None = None
 
     @property
     def separable(self) -> bool:
-        return self.table is None
+        return self.table is None and self.omega_hold_rad_s is None
 
     def angle_torque(self, actuator, q_rad):
         """T_iso g(q) [N m] for actuator indices and joint angles (separable models)."""
@@ -156,6 +161,9 @@ class TorqueModel:
         if self.separable:
             return self.angle_torque(act, q_rad) * rational_velocity_factor(
                 w, self.vf_b[act], self.vf_c[act])
+        if self.table is None:   # held velocity factor
+            return self.angle_torque(act, q_rad) * rational_velocity_factor(
+                np.minimum(w, self.omega_hold_rad_s), self.vf_b[act], self.vf_c[act])
         out = np.zeros(np.broadcast(act, np.asarray(q_rad), w).shape)
         act_b, q_b, w_b = np.broadcast_arrays(act, np.asarray(q_rad, float), w)
         for i, entry in enumerate(self.table):
@@ -191,11 +199,11 @@ def anderson(body_mass_kg: float, height_m: float, strength_scale: float = 1.0, 
     [79.0, 110.5, 87.9, 60.6]
     """
     df = _read_coefficients(path, ["C1", "C2_per_rad", "C3_rad", "C4_rad_s", "C5_rad_s"])
-    tau = strength_scale * df["C1"].to_numpy() * body_mass_kg * gravity_m_s2 * height_m
-    b, c = anderson_coefficients(df["C4_rad_s"].to_numpy(), df["C5_rad_s"].to_numpy())
+    tau = strength_scale * df["C1"] * body_mass_kg * gravity_m_s2 * height_m
+    b, c = anderson_coefficients(df["C4_rad_s"], df["C5_rad_s"])
     return TorqueModel(
         name="anderson", tau_iso_Nm=tau, angle_kind="cosine",
-        angle_params=df[["C2_per_rad", "C3_rad"]].to_numpy(), vf_b=b, vf_c=c,
+        angle_params=np.column_stack([df["C2_per_rad"], df["C3_rad"]]), vf_b=b, vf_c=c,
         source="; ".join(sorted(set(df["source"]))),
     )
 
@@ -211,10 +219,10 @@ def separable(body_mass_kg: float, height_m: float, strength_scale: float = 1.0,
                                    "active_width_rad", "hill_kappa", "reference_mass_kg",
                                    "reference_height_m"])
     scale = body_mass_kg * height_m / (df["reference_mass_kg"] * df["reference_height_m"])
-    tau = strength_scale * (df["tau_iso_Nm"] * scale).to_numpy()
-    wm = df["omega_max_rad_s"].to_numpy()
+    tau = strength_scale * (df["tau_iso_Nm"] * scale)
+    wm = df["omega_max_rad_s"]
     if velocity_factor == "hill":
-        b, c = hill_coefficients(wm, df["hill_kappa"].to_numpy())
+        b, c = hill_coefficients(wm, df["hill_kappa"])
     elif velocity_factor == "linear":
         b, c = -1.0 / wm, np.zeros_like(wm)
     elif velocity_factor == "anderson":
@@ -224,71 +232,135 @@ def separable(body_mass_kg: float, height_m: float, strength_scale: float = 1.0,
         raise InputError(f"velocity_factor = {velocity_factor!r}: allowed hill, linear, anderson")
     return TorqueModel(
         name=f"separable-{velocity_factor}", tau_iso_Nm=tau, angle_kind="gaussian",
-        angle_params=df[["angle_at_peak_rad", "active_width_rad"]].to_numpy(), vf_b=b, vf_c=c,
+        angle_params=np.column_stack([df["angle_at_peak_rad"], df["active_width_rad"]]),
+        vf_b=b, vf_c=c,
         source="; ".join(sorted(set(df["source"]))),
     )
 
 
 TABLE_COLUMNS = ["joint", "direction", "angle_deg", "velocity_deg_s", "torque_Nm"]
+#: Allowed range of each numeric column of a strength table.
+TABLE_LIMITS = {"angle_deg": (-180, 360, "deg"), "velocity_deg_s": (0, 3000, "deg/s"),
+                "torque_Nm": (0, 1000, "N m")}
+#: Largest strength table [bytes]: 4 actuators x 60 angles x 40 velocities is about 300 kB.
+MAX_TABLE_BYTES = 2 * 1024 * 1024
+#: Smallest step between two angles [deg] or two velocities [deg/s] of a strength table.
+MIN_TABLE_STEP = 0.01
 
 
 def from_table(path: str | Path, strength_scale: float = 1.0) -> TorqueModel:
     """An athlete's dynamometer table (see module docstring); every actuator must be present.
 
     Angles in the source convention of this module (shoulder flexion from the trunk, elbow flexion
-    from straight) [deg], velocities >= 0 (concentric) [deg/s], torques >= 0 [N m].
+    from straight) [deg], velocities >= 0 (concentric) [deg/s], torques >= 0 [N m]. Each actuator
+    must be a full grid of >= 2 angles x >= 2 velocities: a missing grid point, a duplicated one,
+    an unknown joint or direction, a cell that is not a finite number or outside
+    :data:`TABLE_LIMITS` is a one-line :class:`InputError` naming the row.
     """
+    import pandas as pd
+
     path = Path(path)
+    where = show_path(path)
+    text = read_bounded(path, MAX_TABLE_BYTES, "strength table")
     try:
-        df = pd.read_csv(path)
-    except FileNotFoundError:
-        raise InputError(f"{path}: strength table not found") from None
+        df = pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False,
+                         skipinitialspace=True)
     except Exception as exc:  # pandas raises several parser errors
-        raise InputError(f"{path}: not a readable CSV table ({exc.__class__.__name__})") from None
+        raise InputError(f"{where}: not a readable CSV table ({exc.__class__.__name__})") from None
     missing = [c for c in TABLE_COLUMNS if c not in df.columns]
     if missing:
-        raise InputError(f"{path}: strength table lacks column(s) {', '.join(missing)}; "
+        raise InputError(f"{where}: strength table lacks column(s) {', '.join(missing)}; "
                          f"needs {', '.join(TABLE_COLUMNS)}")
-    for col in ("angle_deg", "velocity_deg_s", "torque_Nm"):
-        vals = pd.to_numeric(df[col], errors="coerce")
-        bad = vals.isna() | ~np.isfinite(vals)
+    for col, allowed in (("joint", ("shoulder", "elbow")), ("direction", ("flexion", "extension"))):
+        df[col] = df[col].str.strip()
+        bad = ~df[col].isin(allowed)
         if bad.any():
             row = int(np.flatnonzero(bad.to_numpy())[0])
-            raise InputError(f"{path}: row {row + 2}, field '{col}' = {df[col].iloc[row]!r}: "
-                             "must be a number")
-        df[col] = vals
-    limits = {"angle_deg": (-180, 360, "deg"), "velocity_deg_s": (0, 3000, "deg/s"),
-              "torque_Nm": (0, 1000, "N m")}
-    for col, (lo, hi, unit) in limits.items():
-        out = (df[col] < lo) | (df[col] > hi)
+            raise InputError(f"{where}: row {row + 2}, field '{col}' = {show(df[col].iloc[row])}: "
+                             f"allowed {', '.join(allowed)}")
+    for col, (lo, hi, unit) in TABLE_LIMITS.items():
+        vals = np.array([_cell(v) for v in df[col]], dtype=float)
+        bad = ~np.isfinite(vals)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise InputError(f"{where}: row {row + 2}, field '{col}' = {show(df[col].iloc[row])}: "
+                             f"must be a finite number, allowed range {lo} to {hi} {unit}")
+        out = (vals < lo) | (vals > hi)
         if out.any():
-            row = int(np.flatnonzero(out.to_numpy())[0])
-            raise InputError(f"{path}: row {row + 2}, field '{col}' = {df[col].iloc[row]:g}: "
+            row = int(np.flatnonzero(out)[0])
+            raise InputError(f"{where}: row {row + 2}, field '{col}' = {vals[row]:g}: "
                              f"allowed range {lo} to {hi} {unit}")
+        df[col] = vals
+    key = ["joint", "direction", "angle_deg", "velocity_deg_s"]
+    dup = df.duplicated(subset=key, keep="first").to_numpy()
+    if dup.any():
+        row = int(np.flatnonzero(dup)[0])
+        r = df.iloc[row]
+        first = int(np.flatnonzero((df[key] == r[key]).all(axis=1).to_numpy())[0])
+        raise InputError(f"{where}: row {row + 2}, {r['joint']} {r['direction']} at angle_deg "
+                         f"{r['angle_deg']:g}, velocity_deg_s {r['velocity_deg_s']:g}: a duplicate "
+                         f"of row {first + 2}; every grid point may appear once")
     entries = []
     for joint, direction in ACTUATORS:
         sub = df[(df["joint"] == joint) & (df["direction"] == direction)]
         if sub.empty:
-            raise InputError(f"{path}: strength table has no rows for {joint} {direction}; "
+            raise InputError(f"{where}: strength table has no rows for {joint} {direction}; "
                              "every joint and direction is needed")
         angles = np.sort(sub["angle_deg"].unique())
         vels = np.sort(sub["velocity_deg_s"].unique())
-        if len(angles) < 2 or len(vels) < 2 or len(sub) != len(angles) * len(vels):
-            raise InputError(f"{path}: {joint} {direction} must be a full grid of >= 2 angles x "
-                             f">= 2 velocities (got {len(sub)} rows for {len(angles)} angles x "
-                             f"{len(vels)} velocities)")
+        if len(angles) < 2 or len(vels) < 2:
+            raise InputError(f"{where}: {joint} {direction} must be a full grid of >= 2 angles x "
+                             f">= 2 velocities (got {len(angles)} angles x {len(vels)} velocities)")
+        for col, grid_values in (("angle_deg", angles), ("velocity_deg_s", vels)):
+            gap = float(np.diff(grid_values).min())
+            if gap < MIN_TABLE_STEP:  # interpolation across a tiny step would overflow
+                raise InputError(f"{where}: {joint} {direction}: two {col} values {gap:.3g} apart; "
+                                 f"grid values must differ by at least {MIN_TABLE_STEP:g}")
+        if len(sub) != len(angles) * len(vels):  # no duplicates: some grid points are missing
+            a, v = _first_hole(sub, angles, vels)
+            raise InputError(f"{where}: {joint} {direction} lacks the grid point angle_deg {a:g}, "
+                             f"velocity_deg_s {v:g} ({len(angles) * len(vels) - len(sub)} of "
+                             f"{len(angles)} angles x {len(vels)} velocities missing); the table "
+                             "must be a full grid")
         grid = sub.pivot_table(index="angle_deg", columns="velocity_deg_s", values="torque_Nm")
         grid = grid.loc[angles, vels].to_numpy() * strength_scale
+        if not np.all(np.isfinite(grid)):  # cannot happen after the checks above
+            raise InputError(f"{where}: {joint} {direction}: torque table has gaps")
         entries.append((np.deg2rad(angles), np.deg2rad(vels), grid))
     return TorqueModel(name="table", table=tuple(entries), source=str(path))
 
 
-def _read_coefficients(path: Path, columns: list[str]) -> pd.DataFrame:
-    df = pd.read_csv(path)
-    df = df.set_index(["joint", "direction"]).loc[list(ACTUATORS)].reset_index()
-    if "source" not in df.columns or df["source"].isna().any():
+def _cell(text: str) -> float:
+    """A table cell as a float (NaN when it is not a number)."""
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def _first_hole(sub, angles, vels):
+    """The first (angle, velocity) of the full grid absent from ``sub`` (lazy: no full product)."""
+    present = set(zip(sub["angle_deg"], sub["velocity_deg_s"], strict=True))
+    for a in angles:
+        for v in vels:
+            if (a, v) not in present:
+                return a, v
+    raise AssertionError("no hole")  # pragma: no cover
+
+
+def _read_coefficients(path: Path, columns: list[str]) -> dict:
+    """``{column: array}`` of a shipped coefficient table, rows in :data:`ACTUATORS` order, and
+    ``"source"``: the rows' sources (the csv module: no pandas import on the solver's path)."""
+    import csv
+
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = {(r["joint"], r["direction"]): r for r in csv.DictReader(fh)}
+    picked = [rows[key] for key in ACTUATORS]
+    if any(not (r.get("source") or "").strip() for r in picked):
         raise InputError(f"{path}: every coefficient row needs a source")
-    return df[["joint", "direction", "source", *columns]]
+    out = {c: np.array([float(r[c]) for r in picked]) for c in columns}
+    out["source"] = [r["source"] for r in picked]
+    return out
 
 
 def for_setup(setup, params) -> TorqueModel:
@@ -297,14 +369,22 @@ def for_setup(setup, params) -> TorqueModel:
     An athlete's ``strength_table`` (resolved relative to the athlete file) wins over the
     parameter set's ``strength_model``.
     """
+    import dataclasses
+
     a = setup.athlete
+    scale = a.strength_scale * (2.0 if getattr(params, "arms", "one") == "both" else 1.0)
     if a.strength_table:
         path = Path(a.strength_table)
         if not path.is_absolute():
             path = setup.base_dir / path
-        return from_table(path, a.strength_scale)
+        return from_table(path, scale)
     if params.strength_model == "separable":
-        return separable(a.body_mass_kg, a.height_m, a.strength_scale,
-                         velocity_factor=params.velocity_factor)
-    return anderson(a.body_mass_kg, a.height_m, a.strength_scale,
-                    gravity_m_s2=setup.environment.gravity_m_s2)
+        model = separable(a.body_mass_kg, a.height_m, scale,
+                          velocity_factor=params.velocity_factor)
+    else:
+        model = anderson(a.body_mass_kg, a.height_m, scale,
+                         gravity_m_s2=setup.environment.gravity_m_s2)
+    hold = getattr(params, "velocity_hold_deg_s", None)
+    if hold is not None:
+        model = dataclasses.replace(model, omega_hold_rad_s=float(np.deg2rad(hold)))
+    return model

@@ -24,51 +24,35 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from rcmodel.inputs.config import PARAMETERS_DIR, InputError, Params, Setup, get_value
-from rcmodel.model import kinematics, longdist
+from rcmodel import io, paper
+from rcmodel.errors import InputError
+from rcmodel.inputs.config import PARAMETERS_DIR, Params, Setup
+from rcmodel.model import kinematics, longdist, search, sprint
+from rcmodel.studies.unknowns import get_value
 
-# --------------------------------------------------------------------------------------------
-# The paper's numbers (Loiseau et al. 2022, sec. 3)
-# --------------------------------------------------------------------------------------------
+#: The paper's results keyed like :func:`model_numbers` (values from :mod:`rcmodel.paper`).
+PAPER = {k: v[0] for k, v in paper.RESULTS.items()}
 
-PAPER = {
-    "long_coarse_v_max_m_s": 8.33,        # sec. 3.1, 20 mm grid, at (100, 350) mm
-    "long_coarse_x_mm": 100.0,
-    "long_coarse_y_mm": 350.0,
-    "long_fine_v_max_m_s": 8.88,          # sec. 3.1, 2 mm grid, at (80, 332) mm
-    "long_fine_x_mm": 80.0,
-    "long_fine_y_mm": 332.0,
-    "contact_start_deg": 70.0,            # sec. 3.1, Fig. 4
-    "contact_end_deg": 260.0,
-    "sprint_start_t_100m_s": 21.21,       # sec. 3.2, pelvis (100, 50) mm
-    "sprint_start_v_max_m_s": 5.8,
-    "sprint_opt_t_100m_s": 14.35,         # sec. 3.2, optimum pelvis (386, 386) mm
-    "sprint_opt_v_max_m_s": 9.08,
-    "sprint_opt_x_mm": 386.0,
-    "sprint_opt_y_mm": 386.0,
-}
-PAPER_START_PELVIS_MM = (100.0, 50.0)
-PAPER_OPT_PELVIS_MM = (386.0, 386.0)
-PAPER_OPT_SHOULDER_MM = (80.0, 332.0)
+
+def _mm_to_m(position_mm):
+    return position_mm[0] / 1000, position_mm[1] / 1000
 
 
 def _v_at_paper_optimum(setup, params):
-    return float(longdist.max_speed(setup, params, 0.080, 0.332).v_max_m_s)
+    return float(longdist.max_speed(setup, params, *_mm_to_m(paper.LONG_FINE_SHOULDER_MM)).v_max_m_s)
 
 
 def _sprint_summary(setup, params, pelvis_mm):
-    from rcmodel.model import sprint
-
-    return sprint.simulate(setup, params, pelvis_mm[0] / 1000, pelvis_mm[1] / 1000).summary
+    """t_100m_s and v_max_m_s of the race at a pelvis [mm] (inf and NaN when there is none)."""
+    res = sprint.simulate(setup, params, pelvis_mm[0] / 1000, pelvis_mm[1] / 1000)
+    return {"t_100m_s": res.t_s, "v_max_m_s": res.v_max_m_s}
 
 
 def _sprint_t_start(setup, params):
-    return float(_sprint_summary(setup, params, PAPER_START_PELVIS_MM)["t_100m_s"])
+    return float(_sprint_summary(setup, params, paper.SPRINT_START_PELVIS_MM)["t_100m_s"])
 
 
 def _sprint_t_optimum(setup, params):
-    from rcmodel.model import sprint
-
     return float(sprint.optimise(setup, params).refined["t_100m_s"])
 
 
@@ -85,11 +69,15 @@ class Target:
 
 
 TARGETS = {
-    "v_max_at_80_332": Target("v_max_at_80_332", 8.88, "m/s", _v_at_paper_optimum,
-                              "long-distance v_max at the paper's optimum shoulder (80, 332) mm"),
-    "t_100m_at_100_50": Target("t_100m_at_100_50", 21.21, "s", _sprint_t_start,
-                               "sprint 100 m time at the paper's first pelvis (100, 50) mm"),
-    "t_100m_at_optimum": Target("t_100m_at_optimum", 14.35, "s", _sprint_t_optimum,
+    "v_max_at_80_332": Target("v_max_at_80_332", paper.LONG_FINE_V_MAX_M_S, "m/s",
+                              _v_at_paper_optimum,
+                              "long-distance v_max at the paper's optimum shoulder "
+                              f"{paper.text()['paper_long_fine_shoulder_mm']} mm"),
+    "t_100m_at_100_50": Target("t_100m_at_100_50", paper.SPRINT_START_T_100M_S, "s",
+                               _sprint_t_start, "sprint 100 m time at the paper's first pelvis "
+                               f"{paper.text()['paper_sprint_start_pelvis_mm']} mm"),
+    "t_100m_at_optimum": Target("t_100m_at_optimum", paper.SPRINT_OPT_T_100M_S, "s",
+                                _sprint_t_optimum,
                                 "sprint 100 m time at the model's own optimum pelvis", 0.03),
 }
 
@@ -139,6 +127,7 @@ class _Within(Exception):
 
 
 def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAULT_UNKNOWNS,
+        specs: dict | None = None,
         command: str | None = None, progress: bool = False, stop_within: float | None = 0.8
         ) -> Calibration:
     """Fit ``unknowns`` so that the model hits ``targets`` (relative least squares, bounded).
@@ -151,8 +140,9 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
     """
     from scipy.optimize import least_squares
 
+    table = {**TARGETS, **(specs or {})}   # specs: Target objects replacing TARGETS by name
     for t in targets:
-        if t not in TARGETS:
+        if t not in table:
             raise InputError(f"--targets {t}: unknown target; allowed {', '.join(TARGETS)}")
     for u in unknowns:
         if u not in UNKNOWNS:
@@ -166,12 +156,12 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
     def residuals(x):
         p = with_values(base, unknowns, x)
         s = p.apply(setup)
-        r = np.array([TARGETS[t].compute(s, p) / TARGETS[t].paper - 1 for t in targets])
+        r = np.array([table[t].compute(s, p) / table[t].paper - 1 for t in targets])
         if progress:
             print("calibrate: " + ", ".join(f"{u}={v:.5g}" for u, v in zip(unknowns, x, strict=True))
                   + " -> residuals " + ", ".join(f"{v:+.4f}" for v in r), file=sys.stderr)
         if stop_within is not None and all(
-                abs(ri) <= stop_within * TARGETS[t].tolerance for ri, t in zip(r, targets, strict=True)):
+                abs(ri) <= stop_within * table[t].tolerance for ri, t in zip(r, targets, strict=True)):
             raise _Within(np.array(x, dtype=float))
         return r
 
@@ -185,18 +175,18 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
     fitted = {u: float(v) for u, v in zip(unknowns, x_best, strict=True)}
     p = with_values(base, unknowns, x_best)
     s = p.apply(setup)
-    values = {t: float(TARGETS[t].compute(s, p)) for t in targets}
-    res = {t: values[t] / TARGETS[t].paper - 1 for t in targets}
+    values = {t: float(table[t].compute(s, p)) for t in targets}
+    res = {t: values[t] / table[t].paper - 1 for t in targets}
     provenance = {
-        "fitted_to": {t: {"paper": TARGETS[t].paper, "unit": TARGETS[t].unit,
+        "fitted_to": {t: {"paper": table[t].paper, "unit": table[t].unit,
                           "model": round(values[t], 6), "relative_residual": round(res[t], 6),
-                          "what": TARGETS[t].description} for t in targets},
+                          "what": table[t].description} for t in targets},
         "fitted": {u: round(v, 6) for u, v in fitted.items()},
         "starting_values": {u: round(float(v), 6) for u, v in zip(unknowns, x0, strict=True)},
         "bounds": {u: list(UNKNOWNS[u]) for u in unknowns},
         "method": ("scipy.optimize.least_squares (trf, bounded), relative residuals; "
                    + message),
-        "tolerances": {t: TARGETS[t].tolerance for t in targets},
+        "tolerances": {t: table[t].tolerance for t in targets},
         "command": command or "rcmodel calibrate",
         "athlete": setup.name,
         "base_params": base.name,
@@ -205,7 +195,7 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
         p, name="calibrated",
         description=(f"{base.name} set with {', '.join(unknowns)} fitted to the paper's "
                      f"{', '.join(targets)}"),
-        overrides={k: round(v, 6) for k, v in p.overrides.items()},
+        overrides={k: round(v, 6) if isinstance(v, float) else v for k, v in p.overrides.items()},
         velocity_scale=round(p.velocity_scale, 6), provenance=provenance)
     return Calibration(params=out, fitted=fitted, residuals=res, targets=values,
                        success=success, message=message)
@@ -213,12 +203,10 @@ def fit(setup: Setup, params: Params, *, targets=DEFAULT_TARGETS, unknowns=DEFAU
 
 def write(cal: Calibration, path: Path = PARAMETERS_DIR / "calibrated.yaml") -> Path:
     """Write the calibrated parameter set atomically (YAML, with provenance)."""
-    from rcmodel.apps.cli import write_atomic
-
     header = ("# Written by `rcmodel calibrate` (rcmodel.studies.calibrate.fit): do not edit by hand.\n"
               "# provenance holds the targets, the fitted values, the residuals and the command.\n")
     text = header + yaml.safe_dump(cal.params.to_dict(), sort_keys=False, allow_unicode=True)
-    write_atomic(path, text)
+    io.write_atomic(path, text)
     return Path(path)
 
 
@@ -245,8 +233,10 @@ def good_region(speed_map, fraction=0.99):
             float(yy[mask].max()))
 
 
-def model_numbers(setup: Setup, params: Params, *, sprint_model=True, long_steps_mm=(20.0, 2.0),
-                  sprint_steps_mm=(20.0, 2.0), map_step_mm=10.0) -> dict:
+def model_numbers(setup: Setup, params: Params, *, sprint_model=True,
+                  long_steps_mm=search.PAPER_GRIDS.long_steps_mm,
+                  sprint_steps_mm=search.PAPER_GRIDS.sprint_steps_mm,
+                  map_step_mm=search.PAPER_GRIDS.map_step_mm) -> dict:
     """Every number of the paper's results, computed by the model under one parameter set.
 
     The searches use the paper's 20 mm then 2 mm grids by default; the good region comes from a
@@ -261,19 +251,17 @@ def model_numbers(setup: Setup, params: Params, *, sprint_model=True, long_steps
     out["long_fine_x_mm"], out["long_fine_y_mm"] = opt.fine["shoulder_mm"]
     out["long_v_max_at_paper_optimum_m_s"] = _v_at_paper_optimum(s, params)
     box = longdist.SEARCH_BOX_MM
-    m = longdist.speed_map(s, params, longdist.grid_mm(*box["x"], map_step_mm),
-                           longdist.grid_mm(*box["y"], map_step_mm))
+    m = longdist.speed_map(s, params, search.grid_mm(*box["x"], map_step_mm),
+                           search.grid_mm(*box["y"], map_step_mm))
     box = good_region(m)
     out["good_region_x_min_mm"], out["good_region_x_max_mm"] = box[0], box[1]
     out["good_region_y_min_mm"], out["good_region_y_max_mm"] = box[2], box[3]
-    k = kinematics.for_setup(s, 0.080, 0.332, inc_form=params.inc_form)
-    runs = kinematics.contact_runs(kinematics.ALPHA_DEG, k.reachable)
-    out["contact_start_deg"] = runs[0][0] if runs else float("nan")
-    out["contact_end_deg"] = runs[-1][1] if runs else float("nan")
+    k = kinematics.for_setup(s, *_mm_to_m(paper.LONG_FINE_SHOULDER_MM), inc_form=params.inc_form,
+                             shoulder_x=params.shoulder_x)
+    out["contact_start_deg"], out["contact_end_deg"] = kinematics.contact_window_deg(
+        k.reachable, params.alpha_label)
     if sprint_model:
-        from rcmodel.model import sprint
-
-        start = _sprint_summary(s, params, PAPER_START_PELVIS_MM)
+        start = _sprint_summary(s, params, paper.SPRINT_START_PELVIS_MM)
         out["sprint_start_t_100m_s"] = float(start["t_100m_s"])
         out["sprint_start_v_max_m_s"] = float(start["v_max_m_s"])
         sopt = sprint.optimise(s, params, steps_mm=sprint_steps_mm)
@@ -282,12 +270,14 @@ def model_numbers(setup: Setup, params: Params, *, sprint_model=True, long_steps
         out["sprint_opt_v_max_m_s"] = float(best["v_max_m_s"])
         out["sprint_opt_x_mm"], out["sprint_opt_y_mm"] = (float(v) for v in
                                                           sopt.refined["pelvis_mm"])
-        at = _sprint_summary(s, params, PAPER_OPT_PELVIS_MM)
+        at = _sprint_summary(s, params, paper.SPRINT_OPT_PELVIS_MM)
         out["sprint_t_100m_at_paper_optimum_s"] = float(at["t_100m_s"])
     return out
 
 
 #: Row order and labels of the reproduction table: key, label, unit, paper key.
+_SHOULDER = paper.text()["paper_long_fine_shoulder_mm"]
+_START = paper.text()["paper_sprint_start_pelvis_mm"]
 ROWS = [
     ("long_coarse_v_max_m_s", "long-distance: coarse (20 mm) best v_max", "m/s"),
     ("long_coarse_x_mm", "long-distance: coarse best shoulder X", "mm"),
@@ -295,28 +285,23 @@ ROWS = [
     ("long_fine_v_max_m_s", "long-distance: fine (2 mm) best v_max", "m/s"),
     ("long_fine_x_mm", "long-distance: optimal shoulder X", "mm"),
     ("long_fine_y_mm", "long-distance: optimal shoulder Y", "mm"),
-    ("long_v_max_at_paper_optimum_m_s", "long-distance: v_max at the paper's shoulder (80, 332)",
+    ("long_v_max_at_paper_optimum_m_s", f"long-distance: v_max at the paper's shoulder {_SHOULDER}",
      "m/s"),
     ("good_region_x_min_mm", "good region: X from", "mm"),
     ("good_region_x_max_mm", "good region: X to", "mm"),
     ("good_region_y_min_mm", "good region: Y from", "mm"),
     ("good_region_y_max_mm", "good region: Y to", "mm"),
-    ("contact_start_deg", "contact at (80, 332): from alpha", "deg"),
-    ("contact_end_deg", "contact at (80, 332): to alpha", "deg"),
-    ("sprint_start_t_100m_s", "sprint: 100 m time at pelvis (100, 50)", "s"),
-    ("sprint_start_v_max_m_s", "sprint: v_max at pelvis (100, 50)", "m/s"),
+    ("contact_start_deg", f"contact at {_SHOULDER}: from alpha", "deg"),
+    ("contact_end_deg", f"contact at {_SHOULDER}: to alpha", "deg"),
+    ("sprint_start_t_100m_s", f"sprint: 100 m time at pelvis {_START}", "s"),
+    ("sprint_start_v_max_m_s", f"sprint: v_max at pelvis {_START}", "m/s"),
     ("sprint_opt_t_100m_s", "sprint: 100 m time at the optimum pelvis", "s"),
     ("sprint_opt_v_max_m_s", "sprint: v_max at the optimum pelvis", "m/s"),
     ("sprint_opt_x_mm", "sprint: optimal pelvis X", "mm"),
     ("sprint_opt_y_mm", "sprint: optimal pelvis Y", "mm"),
-    ("sprint_t_100m_at_paper_optimum_s", "sprint: 100 m time at the paper's pelvis (386, 386)", "s"),
+    ("sprint_t_100m_at_paper_optimum_s",
+     f"sprint: 100 m time at the paper's pelvis {paper.text()['paper_sprint_opt_pelvis_mm']}", "s"),
 ]
-
-#: Paper values of rows that compare a model number at the paper's own position.
-PAPER_AT = {"long_v_max_at_paper_optimum_m_s": 8.88, "good_region_x_min_mm": 0.0,
-            "good_region_x_max_mm": 90.0, "good_region_y_min_mm": 300.0,
-            "good_region_y_max_mm": 400.0, "sprint_t_100m_at_paper_optimum_s": 14.35}
-
 
 def reproduction_table(setup: Setup | None = None, param_sets=("literature", "calibrated"), *,
                        sprint_model=True):
@@ -330,7 +315,7 @@ def reproduction_table(setup: Setup | None = None, param_sets=("literature", "ca
     setup = setup if setup is not None else Setup.from_yaml()
     table = pd.DataFrame({"key": [r[0] for r in ROWS], "quantity": [r[1] for r in ROWS],
                           "unit": [r[2] for r in ROWS]})
-    table["paper"] = [PAPER.get(k, PAPER_AT.get(k)) for k in table["key"]]
+    table["paper"] = [PAPER[k] for k in table["key"]]
     for name in param_sets:
         try:
             params = Params.load(name)

@@ -12,8 +12,9 @@ import dataclasses
 
 import numpy as np
 
-from rcmodel.inputs.config import Params, Setup, field_range, get_value
+from rcmodel.inputs.config import Params, Setup
 from rcmodel.model import longdist
+from rcmodel.studies.unknowns import get_value, value_range
 
 #: Parameters varied one at a time (dotted athlete-file fields, or ``velocity_scale``).
 PARAMETERS = (
@@ -48,7 +49,7 @@ def outputs(setup: Setup, params: Params, *, sprint_model=True) -> dict:
         from rcmodel.model import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
-        out["t_100m_s"] = float(sprint.simulate(setup, params, px, py).summary["t_100m_s"])
+        out["t_100m_s"] = sprint.simulate(setup, params, px, py).t_s   # inf: no race
     return out
 
 
@@ -64,7 +65,7 @@ def one_at_a_time(setup: Setup | None = None, params: Params | None = None, *, s
     rows = []
     for name in names:
         v0 = get_value(setup, params, name)
-        lo, hi = field_range(name)
+        lo, hi = value_range(name)
         row = {"parameter": name, "value": v0}
         for sign, tag in ((-1, "low"), (+1, "high")):
             v = float(np.clip(v0 * (1 + sign * step), lo, hi))
@@ -100,9 +101,31 @@ def monte_carlo_speed_curves(setup: Setup | None = None, params: Params | None =
                 value = rng.normal(spec[1], spec[2])
             else:
                 value = rng.uniform(spec[0], spec[1])
-            lo, hi = field_range(name)
+            lo, hi = value_range(name)
             changes[name] = float(np.clip(value, lo, hi))
         res = sprint.simulate(setup.replace(**changes), params, px, py)
-        tab = res.table
-        curves.append(np.interp(t_grid, tab["t_s"], tab["v_m_s"], right=np.nan))
+        if not res.ok:                # no race for this draw: no curve
+            curves.append(np.full(t_grid.shape, np.nan))
+            continue
+        curves.append(np.interp(t_grid, res.table["t_s"], res.table["v_m_s"], right=np.nan))
     return t_grid, np.array(curves)
+
+
+def effects(oat, output: str):
+    """Largest change of ``output`` [its unit] for -step or +step, per parameter (a Series)."""
+    base = oat[f"{output}_base"]
+    eff = np.maximum(abs(oat[f"{output}_low"] - base), abs(oat[f"{output}_high"] - base))
+    return eff.set_axis(oat["parameter"])
+
+
+def summary_text(oat) -> dict[str, str]:
+    """Glue texts of the tornado charts: the parameter with the largest effect on each output,
+    that effect, and the rank of ``velocity_scale`` among the v_max effects."""
+    out = {"n_params": f"{len(oat)}"}
+    for key, output in (("v", "v_max_m_s"), ("t", "t_100m_s")):
+        eff = effects(oat, output)
+        out[f"top_{key}"] = str(eff.idxmax())
+        out[f"top_{key}_eff"] = f"{eff.max():.2f}"
+    eff_v = effects(oat, "v_max_m_s")
+    out["vs_rank"] = f"{int((eff_v > eff_v['velocity_scale']).sum()) + 1}"
+    return out

@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.inputs.reference import REFERENCE_DIR, race_data  # noqa: F401  (validation.race_data)
-from rcmodel.model import kinematics, longdist
+from rcmodel.inputs.reference import REFERENCE_DIR, race_data
+from rcmodel.model import kinematics, longdist, resistance
 
 
 def push_kinematics() -> pd.DataFrame:
@@ -32,7 +32,7 @@ def model_cruising(setup: Setup, params: Params) -> dict:
     reach = float(k.reachable.sum())
     v = opt.refined["v_max_m_s"]
     return {"v_max_m_s": v, "contact_arc_deg": reach,
-            "push_frequency_hz": v / (np.pi * setup.chair.wheel_diameter_mm / 1000),
+            "push_frequency_hz": v / resistance.cycle_distance_m(setup),
             "relative_push_time": reach / 360.0, "shoulder_mm": opt.refined["shoulder_mm"]}
 
 
@@ -61,7 +61,7 @@ def table(setup: Setup | None = None, params: Params | None = None, *, sprint_mo
         from rcmodel.model import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
-        seat = sprint.simulate(setup, params, px, py).summary
+        seat = {"t_100m_s": sprint.simulate(setup, params, px, py).t_s}   # inf: no race
         best = sprint.optimise(setup, params).refined
         sprints = races[(races["kind"] == "race_time") & (races["event_m"] == 100)]
         for _, r in sprints.iterrows():
@@ -74,3 +74,13 @@ def table(setup: Setup | None = None, params: Params | None = None, *, sprint_mo
     df = pd.DataFrame(rows)
     df["gap_rel"] = df["model"] / df["measured"] - 1
     return df
+
+
+def display_table(val, *, source_chars: int = 48):
+    """The validation table as printed: gap as a signed percentage, sources cut to their first
+    words (the full sources are in ``data/reference/*.csv``)."""
+    shown = val[["comparison", "model", "measured", "unit", "gap_rel", "source"]].copy()
+    shown["gap_rel"] = shown["gap_rel"].map(lambda x: f"{x:+.0%}")
+    shown["source"] = [s if len(s) <= source_chars else s[:source_chars - 2].rsplit(" ", 1)[0] + " …"
+                       for s in shown["source"]]
+    return shown.rename(columns={"gap_rel": "gap"})

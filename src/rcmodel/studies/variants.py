@@ -1,8 +1,8 @@
 """Variant study: which interpretation choices move which of the paper's numbers.
 
-The paper leaves several choices unstated (DESIGN.md). Each variant below changes one of them
-from the ``literature`` set; :func:`study` computes the paper's headline numbers under each and
-counts how many land near the paper's values (:data:`TOLERANCES`).
+The paper leaves several choices unstated (the book's reproduction page). Each variant below
+changes one of them from the ``literature`` set; :func:`study` computes the paper's headline
+numbers under each and counts how many land near the paper's values (:data:`TOLERANCES`).
 """
 
 from __future__ import annotations
@@ -11,14 +11,17 @@ import dataclasses
 
 import numpy as np
 
+from rcmodel import paper
 from rcmodel.inputs.config import Params, Setup
+from rcmodel.model import search
 from rcmodel.studies import calibrate
 
 #: name -> (parameter-set changes, athlete-file overrides, what it tests)
 VARIANTS = {
     "literature": ({}, {}, "the default set: every choice as documented in the methods page"),
-    "elbow cut 84 deg": ({}, {"limits.elbow_deg": [84.0, 175.0]},
-                         "an unstated elbow limit gamma >= 84 deg (gives contact ~70-260 deg)"),
+    "elbow cut 84 deg": ({}, {"limits.elbow_deg": [84.0, paper.ELBOW_DEG[1]]},
+                         "an unstated elbow limit gamma >= 84 deg (gives contact near the "
+                         f"paper's {paper.text()['paper_contact_deg']} deg)"),
     "push sign rule": ({"sign_rule": "push"}, {},
                        "shoulder flexion and elbow extension only, negative work clipped"),
     "literal arctan": ({"inc_form": "literal"}, {}, "the Annex's inc = arctan(Y/X) as printed"),
@@ -51,17 +54,19 @@ COMPARED = {
 LABELS = {
     "long_fine_v_max_m_s": "best v_max [m/s]", "long_fine_x_mm": "best shoulder X [mm]",
     "long_fine_y_mm": "best shoulder Y [mm]",
-    "long_v_max_at_paper_optimum_m_s": "v_max at (80, 332) [m/s]",
+    "long_v_max_at_paper_optimum_m_s":
+        f"v_max at {paper.text()['paper_long_fine_shoulder_mm']} [m/s]",
     "contact_start_deg": "contact from [deg]", "contact_end_deg": "contact to [deg]",
-    "sprint_start_t_100m_s": "t_100m at (100, 50) [s]",
-    "sprint_start_v_max_m_s": "v_max at (100, 50) [m/s]",
+    "sprint_start_t_100m_s": f"t_100m at {paper.text()['paper_sprint_start_pelvis_mm']} [s]",
+    "sprint_start_v_max_m_s": f"v_max at {paper.text()['paper_sprint_start_pelvis_mm']} [m/s]",
     "sprint_opt_t_100m_s": "best t_100m [s]", "sprint_opt_x_mm": "best pelvis X [mm]",
     "sprint_opt_y_mm": "best pelvis Y [mm]",
 }
 
 
 def paper_value(key):
-    return calibrate.PAPER.get(key, calibrate.PAPER_AT.get(key))
+    """The paper's number for a key of :data:`COMPARED` (:data:`rcmodel.paper.RESULTS`)."""
+    return paper.value(key)
 
 
 def reproduced(key, value) -> bool:
@@ -84,12 +89,11 @@ def study(setup: Setup | None = None, base: Params | None = None, names=None, *,
           quick=False):
     """DataFrame: one row per variant, the compared numbers, and how many are reproduced.
 
-    ``quick`` searches the shoulder with 20 then 5 mm grids and the pelvis with 50 then 10 mm
-    grids (each then refined continuously) instead of the paper's 20 then 2 mm, and maps the good
-    region at 20 mm: positions good to a few mm, enough for the 20 mm tolerance.
+    ``quick`` uses :data:`rcmodel.model.search.QUICK_GRIDS` instead of the paper's grids.
     """
-    kw = ({"long_steps_mm": (20.0, 5.0), "sprint_steps_mm": (50.0, 10.0), "map_step_mm": 20.0}
-          if quick else {})
+    g = search.grids(quick)
+    kw = {"long_steps_mm": g.long_steps_mm, "sprint_steps_mm": g.sprint_steps_mm,
+          "map_step_mm": g.map_step_mm}
     import pandas as pd
 
     setup = setup if setup is not None else Setup.from_yaml()

@@ -1,0 +1,593 @@
+"""Sprint with the push-recovery model: from rest, push after push, with the continuous dynamics.
+
+The race model of :mod:`rcmodel.model.sprint` (the paper's: one constant speed per wheel
+revolution) redone with the dynamics of :mod:`rcmodel.model.pushcycle`: while the hands are on
+the rims
+
+.. math:: M \\frac{dv}{dt} = n_{arms} F_t(\\alpha, v) \\frac{R_{rim}}{R_{wheel}} - F_{res}(v),
+
+(:func:`rcmodel.model.pushcycle.push`), then the hands travel back off the rim for the recovery
+time of :func:`rcmodel.model.pushcycle.recovery_time_s` while the chair coasts,
+M dv/dt = -F_res(v) (:func:`rcmodel.model.pushcycle.coast`, closed form). The trunk follows the
+paper model's torso rules: the shoulder follows the pelvis and the torso angle beta (Annex,
+:func:`rcmodel.model.kinematics.shoulder_from_pelvis`), and
+
+``cycle`` (default)
+    one beta per push, from the 1 deg grid of ``limits.torso_deg``, re-set between pushes (the
+    paper's T53 athlete has his back bound to the chair, sec. 2.2);
+``fixed``
+    beta = ``seat.torso_deg`` throughout.
+
+(The paper model's ``step`` rule, a new beta at every degree of the rim, has no meaning for a push
+whose shoulder must stay put while the hand is on the rim; it is refused with one line.)
+
+Each push's decision (the torso angle, the catch and the release) is greedy: at the speed v the
+chair has at the catch, the choice that maximises the rate of kinetic-energy gain over the coming
+cycle, estimated at constant speed v,
+
+.. math:: \\max_{\\beta, c, r} \\frac{n W(c, r; v) - F_{res}(v) (R_{wheel} \\theta_{cr} + v T_{rec})}
+          {R_{wheel} \\theta_{cr} / v + T_{rec}},
+
+with W the work of the best admissible hand force from the catch node c to the release node r,
+theta_cr the rim's turn between them and T_rec the recovery time from the release pose back to the
+catch pose (catch and release on a 4 deg grid of the reach window, then +-3 deg at 1 deg). From
+rest (v = 0) the rate has no meaning and the first push is the one with the largest net work
+n W - F_res(0) R_wheel theta_cr. The search is local between full searches (the torso rows and the
+grid pairs around the previous push's choice; all of them at the first push, every
+:data:`FULL_EVERY` pushes and whenever the best lies on the local window's edge), so it can miss
+a distant better choice between two full searches. The push itself is then integrated with the
+true dynamics from v (the choice is an estimate, the race is not). This rule is ours (the paper
+has no catch or release; an ASSUMPTION); the cruising model's ``contact_rule`` is a periodic
+optimum and does not apply to a race from rest.
+
+The trace has every fine point of the push (0.5 deg of rim) and at least
+:data:`RECOVERY_SAMPLES` points of each recovery, at least :data:`MIN_CYCLE_SAMPLES` per cycle; the
+finish is found inside the push (v^2 linear in distance between fine points) or the coast (closed
+form, :func:`rcmodel.model.pushcycle.coast_time`). The race loop is bounded by
+:data:`MAX_PUSHES`.
+
+A pelvis where the hand cannot hold the rim at any torso angle, where the first push cannot beat
+rolling resistance or where the chair stops, gives the reason codes of :mod:`rcmodel.errors`
+(``no_reach``, ``too_weak``, ``stalled``) and an infinite time, never an exception.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rcmodel.errors import REASONS, InputError
+from rcmodel.model import kinematics, pushcycle, search, sprint
+
+#: At least this many samples per recovery in the trace (each push adds its fine points), and
+#: at least :data:`MIN_CYCLE_SAMPLES` per cycle (push and recovery).
+RECOVERY_SAMPLES = 12
+MIN_CYCLE_SAMPLES = 20
+#: Upper bound on the pushes of one race (a 10 km race at 1 Hz would need ~2000).
+MAX_PUSHES = 20000
+#: The race distances reported when the race is long enough [m].
+REPORTED_M = (100.0, 200.0, 400.0)
+#: Relative tolerance of each push's fixed-point iteration (:func:`rcmodel.model.pushcycle.push`).
+PUSH_TOL = 1e-7
+TORSO_RULES = ("cycle", "fixed")
+#: Catch and release grid step of the coarse decision [nodes = deg].
+COARSE_NODES = 4
+#: Default grid steps of :func:`optimise` [mm] (coarse, fine).
+STEPS_MM = (50.0, 10.0)
+#: Torso rows scored around the previous best, and the period of a search over all of them.
+BETA_WINDOW = 2
+FULL_EVERY = 10
+#: Coarse grid steps around the previous catch and release scored between full searches.
+PAIR_WINDOW = 2
+
+
+def _betas_deg(setup, torso_rule):
+    if torso_rule == "fixed":
+        return np.array([float(setup.seat.torso_deg)])
+    return sprint.torso_grid_deg(setup)
+
+
+def _torso_rule(params, torso_rule):
+    rule = torso_rule or params.torso_rule
+    if rule not in TORSO_RULES:
+        raise InputError(f"torso_rule = {rule!r}: the push-recovery sprint allows "
+                         f"{', '.join(TORSO_RULES)} (a new beta at every degree would move the "
+                         "shoulder while the hand holds the rim)")
+    return rule
+
+
+class _Decisions:
+    """The greedy choice of (torso row, catch node, push steps) for many positions at once.
+
+    ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
+    :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
+    (:func:`rcmodel.model.pushcycle.choose_contact`'s pair grids). The recovery times of every
+    grid pair are speed-independent and computed once. Each call scores the torso rows within
+    +-:data:`BETA_WINDOW` of a position's previous best (all rows at the first call, every
+    :data:`FULL_EVERY` calls, and again with all rows for a position whose best lands on the edge
+    of its window), so that the search costs a few rows per position.
+    """
+
+    def __init__(self, t: pushcycle.PushTerms, n_pos: int, n_beta: int):
+        self.t, self.P, self.B = t, n_pos, n_beta
+        self.W = min(2 * BETA_WINDOW + 1, n_beta)
+        self.c_i, self.r_i, self.ok = pushcycle._pairs(t.n_nodes, COARSE_NODES)
+        self.trec = pushcycle._pair_recovery(t, self.c_i, self.r_i)
+        self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
+        self.best = np.zeros(n_pos, dtype=np.intp)
+        self.pair = np.zeros(n_pos, dtype=np.intp)
+        self.calls = 0
+
+    def _score(self, rows, v, cum, c_i, r_i, ok, trec):
+        c = self.t.c
+        rr = np.arange(len(rows))[:, None]
+        work = c.arms * (cum[rr, r_i] - cum[rr, c_i])
+        dist = c.wheel_radius_m * (r_i - c_i) * pushcycle.H_RAD
+        vv = v[:, None]
+        f = c.f0_N + c.f2_N_s2_m2 * vv * vv
+        gain = work - f * (dist + vv * trec)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
+        return np.where(ok & (gain > 0), rate, -np.inf)
+
+    def _search(self, pos, v, full):
+        """Best (beta, coarse pair index, score) of positions ``pos`` at speeds ``v``.
+
+        ``full``: every torso row and every coarse pair; otherwise the rows around each
+        position's previous best and the pairs within +-:data:`PAIR_WINDOW` grid steps of its
+        previous catch and release.
+        """
+        B, W = self.B, (self.B if full else self.W)
+        lo = np.clip(self.best[pos] - (W // 2), 0, B - W)
+        beta = lo[:, None] + np.arange(W)[None, :]                     # (m, W)
+        rows = (pos[:, None] * B + beta).reshape(-1)
+        vr = np.repeat(v, W)
+        cum = pushcycle._cumulative_work(self.t.rows(rows), vr)
+        if full:
+            q = np.broadcast_to(np.arange(self.c_i.shape[1]), (rows.size, self.c_i.shape[1]))
+        else:
+            G = self.G
+            a, b = np.divmod(np.repeat(self.pair[pos], W), G)
+            d = np.arange(-PAIR_WINDOW, PAIR_WINDOW + 1)
+            aa = np.clip(a[:, None, None] + d[None, :, None], 0, G - 1)
+            bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
+            q = (aa * G + bb).reshape(rows.size, -1)
+        take = np.take_along_axis
+        s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
+                        take(self.ok[rows], q, 1), take(self.trec[rows], q, 1))
+        s = s.reshape(len(pos), W, -1)
+        flat = s.reshape(len(pos), -1)
+        k = np.argmax(flat, 1)
+        w, j = np.divmod(k, s.shape[2])
+        m = np.arange(len(pos))
+        qq = q.reshape(len(pos), W, -1)[m, w, j]
+        edge = ~full & (((w == 0) & (lo > 0)) | ((w == W - 1) & (lo + W < B)))
+        if not full:                           # the best pair on the window's inner edge
+            G, a0, b0 = self.G, *np.divmod(self.pair[pos], self.G)
+            ab, bb = np.divmod(qq, G)
+            edge |= ((ab == a0 - PAIR_WINDOW) & (ab > 0)) | ((ab == a0 + PAIR_WINDOW) & (ab < G - 1))
+            edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
+        return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
+
+    def __call__(self, pos, v):
+        """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
+        self.calls += 1
+        full = self.calls == 1 or self.calls % FULL_EVERY == 0
+        beta, q, score, edge, cum = self._search(pos, v, full)
+        if edge.any():
+            e = np.flatnonzero(edge)
+            b2, q2, s2, _, c2 = self._search(pos[e], v[e], True)
+            beta[e], q[e], score[e], cum[e] = b2, q2, s2, c2
+        self.best[pos], self.pair[pos] = beta, q
+        rows = pos * self.B + beta
+        c0, r0 = self.c_i[rows, q], self.r_i[rows, q]
+        # +-1 coarse step around the best pair, at 1 node
+        sub = self.t.rows(rows)
+        c_i, r_i, ok = pushcycle._pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
+        trec = pushcycle._pair_recovery(sub, c_i, r_i)
+        s = self._score(rows, v, cum, c_i, r_i, ok, trec)
+        j = np.argmax(s, 1)
+        m = np.arange(len(pos))
+        good = np.isfinite(s[m, j])
+        return beta, c_i[m, j], r_i[m, j] - c_i[m, j], good
+
+
+@dataclass(frozen=True)
+class PushSprintResult:
+    """One race of the push-recovery model.
+
+    ``trace_table``: time_s, distance_m, speed_m_s, phase (``push``/``recovery``), one row per
+    sample, the finish last. ``pushes``: one row per push (catch time and speed, release speed,
+    mean speed of the cycle, catch and release angles, push and recovery times, cycle frequency,
+    torso angle, work of the push). ``summary``: the JSON result. ``reason`` is '' or a code of
+    :data:`rcmodel.errors.REASONS`.
+    """
+
+    pelvis_mm: tuple
+    distance_m: float
+    torso_rule: str
+    start_rule: str
+    trace_table: object
+    pushes: object
+    summary: dict
+    reason: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.reason == ""
+
+    @property
+    def message(self) -> str:
+        x, y = self.pelvis_mm
+        return f"pelvis ({x:g}, {y:g}) mm: {REASONS[self.reason]} (push-recovery model)"
+
+    def trace(self):
+        """The trace with the paper model's column names (t_s, distance_m, v_m_s, phase)."""
+        return self.trace_table.rename(columns={"time_s": "t_s", "speed_m_s": "v_m_s"})
+
+    def trace_csv(self):
+        """The trace as the CLI writes it: time_s, distance_m, speed_m_s, phase."""
+        return self.trace_table[["time_s", "distance_m", "speed_m_s", "phase"]].round(9)
+
+    def to_dict(self) -> dict:
+        return dict(self.summary)
+
+
+@dataclass
+class _Race:
+    """Per-position outcome of :func:`_race`: finish time, finish speed, pushes, reason."""
+
+    t_s: np.ndarray
+    v_end_m_s: np.ndarray
+    pushes: np.ndarray
+    reason: np.ndarray
+    trace: list | None = None
+    rows: list | None = None
+
+
+def _time_from_rest(theta, v, wheel_radius_m):
+    """Times of the fine points of a push from rest: dt = 2 ds / (v_a + v_b) per interval.
+
+    Exact for a constant force over each 0.5 deg interval (v^2 linear in distance), and finite at
+    v = 0, where the push's own 1/v quadrature is singular.
+    """
+    ds = np.diff(theta) * wheel_radius_m
+    with np.errstate(divide="ignore"):
+        return np.r_[0.0, np.cumsum(2 * ds / (v[1:] + v[:-1]))]
+
+
+def _finish_in_push(ts, xs, vs, L):
+    """(time, speed) where the push's fine points cross distance L (v^2 linear in distance)."""
+    i = max(int(np.searchsorted(xs, L)), 1)
+    xa, xb, va, vb, ta = xs[i - 1], xs[i], vs[i - 1], vs[i], ts[i - 1]
+    w = (L - xa) / (xb - xa) if xb > xa else 1.0
+    vf = math.sqrt(max(va * va + w * (vb * vb - va * va), 0.0))
+    return ta + 2 * (L - xa) / (va + vf), vf, i
+
+
+def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
+    """All positions (flat arrays ``px``, ``py`` [m]) race in lockstep, one push per pass."""
+    betas = _betas_deg(setup, rule)
+    B, P = betas.size, px.size
+    b_rad = np.deg2rad(betas)
+    sx, sy = kinematics.shoulder_from_pelvis(px[:, None], py[:, None], b_rad[None, :],
+                                             setup.athlete.torso_length_m)
+    t = pushcycle.terms(setup, params, sx.reshape(-1), sy.reshape(-1),
+                        beta_rad=np.broadcast_to(b_rad, sx.shape).reshape(-1))
+    c = t.c
+    kw = {"mass_kg": c.mass_kg, "f0_N": c.f0_N, "f2_N_s2_m2": c.f2_N_s2_m2}
+    reason = np.full(P, "", dtype="<U8")
+    reach = (t.n_nodes > 1).reshape(P, B).any(1)
+    reason[~reach] = "no_reach"
+    t_fin, v_fin = np.full(P, np.inf), np.full(P, np.nan)
+    n_push = np.zeros(P, dtype=int)
+    time_s, x_m, v = np.zeros(P), np.zeros(P), np.zeros(P)
+    alive = reach.copy()
+    decide = _Decisions(t, P, B)
+    trace = [(np.zeros(1), np.zeros(1), np.zeros(1), np.array(["push"]))] if keep_trace else None
+    rows = [] if keep_trace else None
+    prev = [None] * P                                     # last push: speed minus catch speed
+    for k in range(MAX_PUSHES):
+        pos = np.flatnonzero(alive)
+        if pos.size == 0:
+            break
+        beta, ci, n, good = decide(pos, v[pos])
+        bad = pos[~good]
+        reason[bad] = np.where(n_push[bad] == 0, "too_weak", "stalled")
+        alive[bad] = False
+        keep = good
+        pos, beta, ci, n = pos[keep], beta[keep], ci[keep], n[keep]
+        if pos.size == 0:
+            break
+        J = 2 * int(n.max()) + 1
+        guess = np.repeat(v[pos][:, None], J, 1)          # the previous push's shape, shifted
+        for i, p in enumerate(pos):
+            if prev[p] is not None:
+                d = prev[p][:J]
+                guess[i, :d.size] += d
+                guess[i, d.size:] += d[-1]
+        tr = pushcycle.push(t, pos * B + beta, ci, n, v[pos], v_guess=guess, tol_m_s=PUSH_TOL)
+        m = np.arange(pos.size)
+        last = 2 * n
+        v_rel = tr.speed_m_s[m, last]
+        t_push = tr.push_time_s.copy()
+        rest = v[pos] <= 0
+        for i in np.flatnonzero(rest):                         # pushes from rest: finite time
+            j = last[i] + 1
+            tt = _time_from_rest(tr.theta_rad[:j], tr.speed_m_s[i, :j], c.wheel_radius_m)
+            tr.time_s[i, :j] = tt
+            tr.time_s[i, j:] = tt[-1]
+            t_push[i] = tt[-1]
+        weak = rest & ~(v_rel > 0)
+        reason[pos[weak]] = "too_weak"
+        alive[pos[weak]] = False
+        theta = n * pushcycle.H_RAD
+        q_rel = t.q[pos * B + beta, 2 * (ci + n)]
+        q_cat = t.q[pos * B + beta, 2 * ci]
+        if c.recovery_rule == "revolution":
+            t_rec = pushcycle.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
+        else:
+            t_rec = pushcycle.recovery_time_s(q_rel, q_cat, c)
+        v_end, d_rec = pushcycle.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
+        d_push = c.wheel_radius_m * theta
+        n_push[pos] += 1
+        if keep_trace:
+            rows.append(_push_row(k, t, pos[0] * B + beta[0], betas[beta[0]], ci[0], n[0],
+                                  time_s[0], x_m[0], v[0], v_rel[0], t_push[0], t_rec[0],
+                                  d_push[0] + d_rec[0], tr))
+        for i in range(pos.size):
+            p = pos[i]
+            if not alive[p]:
+                continue
+            j = last[i] + 1
+            prev[p] = tr.speed_m_s[i, :j] - tr.speed_m_s[i, 0] if v[p] > 0 else None
+            xs = x_m[p] + c.wheel_radius_m * tr.theta_rad[:j]
+            ts = time_s[p] + tr.time_s[i, :j]
+            vs = tr.speed_m_s[i, :j]
+            if xs[-1] >= L:                                    # the line inside the push
+                tf, vf, cut = _finish_in_push(ts, xs, vs, L)
+                t_fin[p], v_fin[p], alive[p] = tf, vf, False
+                if keep_trace:
+                    trace.append((np.append(ts[1:cut], tf), np.append(xs[1:cut], L),
+                                  np.append(vs[1:cut], vf),
+                                  np.full(cut, "push")))
+                continue
+            if not np.isfinite(t_rec[i]):
+                reason[p], alive[p] = "stalled", False
+                continue
+            if xs[-1] + d_rec[i] >= L:                         # the line inside the recovery
+                tau = float(pushcycle.coast_time(v_rel[i], L - xs[-1], **kw))
+                vf = float(pushcycle.coast(v_rel[i], tau, **kw)[0])
+                t_fin[p], v_fin[p], alive[p] = ts[-1] + tau, vf, False
+                t_rec_i = tau
+            else:
+                t_rec_i = float(t_rec[i])
+            if keep_trace:
+                n_rec = max(RECOVERY_SAMPLES, MIN_CYCLE_SAMPLES - (j - 1))
+                tau = np.linspace(0.0, t_rec_i, n_rec + 1)[1:]
+                vr, xr = pushcycle.coast(v_rel[i], tau, **kw)
+                xr = np.minimum(xs[-1] + xr, L) if not alive[p] else xs[-1] + xr
+                trace.append((np.concatenate([ts[1:], ts[-1] + tau]), np.concatenate([xs[1:], xr]),
+                              np.concatenate([vs[1:], vr]),
+                              np.concatenate([np.full(j - 1, "push"),
+                                              np.full(tau.size, "recovery")])))
+            if alive[p]:
+                time_s[p] = ts[-1] + t_rec[i]
+                x_m[p] = xs[-1] + d_rec[i]
+                v[p] = v_end[i]
+                if not v[p] > 0:
+                    reason[p], alive[p] = "stalled", False
+    return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_end_m_s=v_fin, pushes=n_push,
+                 reason=reason, trace=trace, rows=rows)
+
+
+def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
+    c = t.c
+    a_c, a_r = t.alpha_deg[row, 2 * ci], t.alpha_deg[row, 2 * (ci + n)]
+    work = c.arms * pushcycle.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
+    return {"push": k + 1, "t_catch_s": t0, "distance_catch_m": x0, "v_catch_m_s": v0,
+            "v_release_m_s": float(v_rel), "v_mean_m_s": float(dist / (t_push + t_rec)),
+            "catch_alpha_deg": float(a_c), "release_alpha_deg": float(a_r),
+            "catch_deg": float(np.mod(360.0 - a_c, 360.0)),
+            "release_deg": float(np.mod(360.0 - a_r, 360.0)),
+            "contact_arc_deg": float(n), "push_time_s": float(t_push),
+            "recovery_time_s": float(t_rec), "push_frequency_hz": float(1 / (t_push + t_rec)),
+            "relative_push_time": float(t_push / (t_push + t_rec)), "beta_deg": float(beta_deg),
+            "work_J": float(work)}
+
+
+def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, *,
+             torso_rule=None) -> PushSprintResult:
+    """The race from rest at one pelvis position [m] (default: ``seat.pelvis_mm``).
+
+    Returns a :class:`PushSprintResult`; its summary holds ``t_100m_s`` (and ``t_200m_s``,
+    ``t_400m_s`` when the race is that long; ``t_s`` for ``distance_m``), ``v_end_m_s`` (speed at
+    the line), ``v_max_m_s``, ``cycles`` (pushes started), ``push_frequency_hz`` (pushes per second
+    of race), ``pelvis_mm``, ``beta_deg_range``; a seat with no race gives a ``reason``.
+    """
+    import pandas as pd
+
+    L = sprint._check_distance(distance_m)
+    rule = _torso_rule(params, torso_rule)
+    if pelvis_x_m is None or pelvis_y_m is None:
+        pelvis_x_m, pelvis_y_m = (v / 1000.0 for v in setup.seat.pelvis_mm)
+    px, py = float(pelvis_x_m), float(pelvis_y_m)
+    pelvis_mm = (px * 1000, py * 1000)
+    r = _race(setup, params, np.array([px]), np.array([py]), L, rule, keep_trace=True)
+    reason = str(r.reason[0])
+    cols = ["time_s", "distance_m", "speed_m_s", "phase"]
+    if reason:
+        return PushSprintResult(pelvis_mm=pelvis_mm, distance_m=L, torso_rule=rule,
+                                start_rule="rest", trace_table=pd.DataFrame(columns=cols),
+                                pushes=pd.DataFrame(), reason=reason,
+                                summary={"pelvis_mm": [round(v, 6) for v in pelvis_mm],
+                                         "error": f"{REASONS[reason]} (push-recovery model)"})
+    trace = pd.DataFrame({name: np.concatenate([seg[i] for seg in r.trace])
+                          for i, name in enumerate(cols)})
+    pushes = pd.DataFrame(r.rows)
+    return PushSprintResult(pelvis_mm=pelvis_mm, distance_m=L, torso_rule=rule,
+                            start_rule="rest", trace_table=trace, pushes=pushes,
+                            summary=_summary(trace, pushes, L, pelvis_mm, rule))
+
+
+def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
+    t, x, v = (trace[c].to_numpy() for c in ("time_s", "distance_m", "speed_m_s"))
+    t_fin = float(t[-1])
+    out = {"pelvis_mm": [round(pelvis_mm[0], 6), round(pelvis_mm[1], 6)], "distance_m": L}
+    for d in REPORTED_M:
+        if d < L:
+            out[sprint.time_key(d)] = float(np.interp(d, x, t))
+    last = pushes.iloc[-2] if len(pushes) > 1 else pushes.iloc[-1]   # the last complete cycle
+    out.update({sprint.time_key(L): t_fin, "t_s": t_fin, "v_end_m_s": float(v[-1]),
+                "v_finish_m_s": float(v[-1]), "v_max_m_s": float(v.max()),
+                "cycles": int(len(pushes)), "push_frequency_hz": len(pushes) / t_fin,
+                "push_frequency_last_hz": float(last["push_frequency_hz"]),
+                "relative_push_time_last": float(last["relative_push_time"]),
+                "contact_arc_last_deg": float(last["contact_arc_deg"]),
+                "beta_deg_range": [float(pushes["beta_deg"].min()),
+                                   float(pushes["beta_deg"].max())],
+                "torso_rule": rule, "model": "cycle"})
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Pelvis search
+# --------------------------------------------------------------------------------------------
+
+def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None):
+    """Race times [s] at many pelvis positions [m] (broadcast, any shape; inf: no race).
+
+    All positions race in lockstep (one batched decision and one batched push per pass).
+    """
+    L = sprint._check_distance(distance_m)
+    rule = _torso_rule(params, torso_rule)
+    xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
+    r = _race(setup, params, xs.reshape(-1), ys.reshape(-1), L, rule)
+    return r.t_s.reshape(xs.shape)
+
+
+def optimise(setup, params, *, x_mm=sprint.SEARCH_BOX_MM["x"], y_mm=sprint.SEARCH_BOX_MM["y"],
+             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None) -> dict:
+    """Best pelvis for the shortest race: the paper model's box, coarse to fine.
+
+    The box is the paper sprint model's (:data:`rcmodel.model.sprint.SEARCH_BOX_MM`); the
+    grid steps default coarser than the paper model's (each race is a sequence of integrated
+    pushes). Returns ``{"pelvis_mm", "t_100m_s" (or the distance's key), "t_s", "at_box_edge",
+    "coarse", "fine", "search_box_mm"}``.
+    """
+    sprint._check_distance(distance_m)
+    steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
+    key = sprint.time_key(distance_m)
+
+    def objective(xx_mm, yy_mm):
+        return race_time(setup, params, xx_mm / 1000, yy_mm / 1000, distance_m,
+                         torso_rule=torso_rule)
+
+    r = search.coarse_to_fine(objective, x_mm, y_mm, steps_mm, maximise=False, refine=refine)
+
+    def pack(p):
+        return {"pelvis_mm": [float(p[0]), float(p[1])], key: float(p[2]), "t_s": float(p[2])}
+
+    opt = search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
+    out = dict(opt.refined)
+    out.update({"at_box_edge": opt.at_edge, "coarse": opt.coarse, "fine": opt.fine,
+                "search_box_mm": opt.box_mm})
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Plain reference: the same race, push by push, with scipy's solve_ivp
+# --------------------------------------------------------------------------------------------
+
+def force_at(setup, params, shoulder, beta_rad, alpha_rad, v_m_s, model):
+    """One arm's best admissible tangential force [N] at one hand angle, computed from scratch
+    (Annex kinematics at that alpha, F = J^-T tau, the contact rule of
+    :func:`rcmodel.model.pushcycle.force`): the reference's right-hand side."""
+    from rcmodel.model import handforce
+
+    kin = kinematics.for_setup(setup, np.array([shoulder[0]]), np.array([shoulder[1]]),
+                               beta_rad=np.array([beta_rad]), inc_form=params.inc_form,
+                               alpha_rad=np.array([alpha_rad]),
+                               shoulder_x=getattr(params, "shoulder_x", "forward"))
+    geo = handforce.geometry(kin, arm_length_m=setup.athlete.arm_length_m,
+                             forearm_length_m=setup.athlete.forearm_length_m, beta_rad=[beta_rad])
+    q = np.stack([kin.delta, np.pi - kin.gamma], -1)
+    iso = np.stack([np.stack([model.torque(2 * j + d, q[..., j], 0.0) for d in (0, 1)], -1)
+                    for j in (0, 1)], -2)
+    base = pushcycle.terms(setup, params, shoulder[0], shoulder[1], beta_rad=beta_rad,
+                           torque_model=model)
+    import dataclasses
+
+    one = dataclasses.replace(base, shape=(1,), n_nodes=np.array([1]), alpha_deg=np.zeros((1, 1)),
+                              a=geo.a, b=geo.b, q=q, iso=iso)
+    return float(pushcycle.force(one, np.array([[v_m_s]])).f_t_N[0, 0])
+
+
+def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None,
+                   rtol=1e-8, pushes=None) -> dict:
+    """The race of :func:`simulate` re-integrated in time with ``solve_ivp`` (RK45), push by push.
+
+    The decisions (torso angle, catch, release, recovery time of each push) are those of
+    :func:`simulate` (or the table ``pushes`` of a :class:`PushSprintResult`); the dynamics are
+    integrated independently: while pushing
+    dv/dt = (n F_t(alpha_c - theta, v) R_rim / R_wheel - F_res(v)) / M, d theta/dt = v / R_wheel,
+    with F_t computed from the kinematics at each requested alpha (no precomputed grid); the push
+    ends at the release angle (an event), then dv/dt = -F_res(v) / M for the recovery time; the
+    finish is an event on the distance. Returns ``{"t_<L>m_s", "v_end_m_s", "pushes"}``.
+    Slow (a Python right-hand side); a test and benchmark reference.
+    """
+    from scipy.integrate import solve_ivp
+
+    if pushes is None:
+        res = simulate(setup, params, pelvis_x_m, pelvis_y_m, distance_m, torso_rule=torso_rule)
+        if not res.ok:
+            return {"reason": res.reason}
+        pushes = res.pushes
+    L = sprint._check_distance(distance_m)
+    c = pushcycle.constants(setup, params)
+    model = pushcycle._torque_model(setup, params)
+    rw, rr, m = c.wheel_radius_m, c.rim_radius_m, c.mass_kg
+    t_now = x_now = v_now = 0.0
+
+    def resist(v):
+        return c.f0_N + c.f2_N_s2_m2 * v * v
+
+    for _, p in pushes.iterrows():
+        beta = np.deg2rad(p["beta_deg"])
+        sx, sy = kinematics.shoulder_from_pelvis(pelvis_x_m, pelvis_y_m, beta,
+                                                 setup.athlete.torso_length_m)
+        shoulder = (float(sx), float(sy))
+        a0 = np.deg2rad(p["catch_alpha_deg"])
+        arc = np.deg2rad(p["contact_arc_deg"])
+
+        def push_rhs(_t, y, a0=a0, shoulder=shoulder, beta=beta):
+            th, x, v = y
+            f = force_at(setup, params, shoulder, beta, a0 - th, max(v, 0.0), model)
+            return [v / rw, v, (c.arms * f * rr / rw - resist(v)) / m]
+
+        def released(_t, y, arc=arc):
+            return y[0] - arc
+        released.terminal, released.direction = True, 1
+
+        def line(_t, y):
+            return y[1] - L
+        line.terminal, line.direction = True, 1
+
+        sol = solve_ivp(push_rhs, (t_now, t_now + 60.0), [0.0, x_now, v_now], events=(released, line),
+                        rtol=rtol, atol=1e-10, max_step=0.05)
+        t_now, (_, x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
+        if sol.t_events[1].size:
+            return {sprint.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
+        def line_coast(_t, y):
+            return y[0] - L
+        line_coast.terminal, line_coast.direction = True, 1
+
+        sol = solve_ivp(lambda _t, y: [y[1], -resist(y[1]) / m],
+                        (t_now, t_now + p["recovery_time_s"]), [x_now, v_now],
+                        events=line_coast, rtol=rtol, atol=1e-10)
+        t_now, (x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
+        if sol.t_events[0].size:
+            return {sprint.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
+    return {sprint.time_key(L): np.inf, "v_end_m_s": float(v_now), "pushes": len(pushes)}

@@ -1,0 +1,103 @@
+"""The sweep's tables: one squad-summary row per athlete result, one row per grid point, CSV text."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+from rcmodel.io import canonical
+
+#: Columns of ``summary.csv`` (units in the names); the sprint columns follow when a result has them.
+SUMMARY_COLUMNS = ["athlete", "file", "report", "status", "params",
+                   "seat_shoulder_x_mm", "seat_shoulder_y_mm", "seat_v_max_m_s",
+                   "best_shoulder_x_mm", "best_shoulder_y_mm", "best_v_max_m_s"]
+SPRINT_SUMMARY_COLUMNS = ["seat_pelvis_x_mm", "seat_pelvis_y_mm", "seat_t_100m_s",
+                          "best_pelvis_x_mm", "best_pelvis_y_mm", "best_t_100m_s",
+                          "best_sprint_v_max_m_s", "best_pelvis_at_edge", "wheelie_margin_m_s2",
+                          "wheelie_lifts"]
+#: Push-recovery model columns (``rcmodel sweep --model cycle|both``), after the paper's.
+CYCLE_SUMMARY_COLUMNS = ["cycle_seat_v_mean_m_s", "cycle_seat_push_frequency_hz",
+                         "cycle_best_shoulder_x_mm", "cycle_best_shoulder_y_mm",
+                         "cycle_best_v_mean_m_s", "cycle_best_at_box_edge", "cycle_seat_t_100m_s"]
+
+
+def summary_row(result: dict) -> dict:
+    """One line of the squad table (units in the column names) from an athlete result.
+
+    The paper models' columns are empty for a result of the push-recovery model alone; the
+    :data:`CYCLE_SUMMARY_COLUMNS` are there only when the result has that model.
+    """
+    row = {
+        "athlete": result["athlete"]["name"],
+        "file": result["athlete"]["file"],
+        "params": result["params"]["name"],
+    }
+    if "long" in result or "cycle" not in result:
+        long = result["long"]
+        row.update({
+            "seat_shoulder_x_mm": long["seat"]["shoulder_mm"][0],
+            "seat_shoulder_y_mm": long["seat"]["shoulder_mm"][1],
+            "seat_v_max_m_s": long["seat"]["v_max_m_s"],
+            "best_shoulder_x_mm": long["best"]["shoulder_mm"][0],
+            "best_shoulder_y_mm": long["best"]["shoulder_mm"][1],
+            "best_v_max_m_s": long["best"]["v_max_m_s"],
+        })
+        row.update(_sprint_columns(result["sprint"]))
+    if "cycle" in result:
+        row.update(_cycle_columns(result["cycle"]))
+    return canonical(row)
+
+
+def _cycle_columns(cyc: dict) -> dict:
+    seat, opt = cyc["at_shoulder"], cyc["optimum"]
+    best = opt.get("shoulder_mm") or [None, None]
+    return {
+        "cycle_seat_v_mean_m_s": seat.get("v_mean_m_s"),
+        "cycle_seat_push_frequency_hz": seat.get("push_frequency_hz"),
+        "cycle_best_shoulder_x_mm": best[0], "cycle_best_shoulder_y_mm": best[1],
+        "cycle_best_v_mean_m_s": opt.get("v_mean_m_s"),
+        "cycle_best_at_box_edge": opt.get("at_box_edge"),
+        "cycle_seat_t_100m_s": (cyc.get("sprint") or {}).get("t_100m_s"),
+    }
+
+
+def _sprint_columns(sprint: dict) -> dict:
+    seat, best = sprint.get("seat") or {}, sprint.get("best") or {}
+    seat_pelvis = seat.get("pelvis_mm") or [None, None]
+    pelvis = best.get("pelvis_mm") or [None, None]
+    wheelie = sprint.get("wheelie") or {}
+    return {
+        "seat_pelvis_x_mm": seat_pelvis[0], "seat_pelvis_y_mm": seat_pelvis[1],
+        "seat_t_100m_s": seat.get("t_100m_s"),
+        "best_pelvis_x_mm": pelvis[0], "best_pelvis_y_mm": pelvis[1],
+        "best_t_100m_s": best.get("t_100m_s"), "best_sprint_v_max_m_s": best.get("v_max_m_s"),
+        "best_pelvis_at_edge": (sprint.get("optimum") or {}).get("at_edge"),
+        "wheelie_margin_m_s2": wheelie.get("margin_m_s2"),
+        "wheelie_lifts": wheelie.get("lifts"),
+    }
+
+
+def grid_row(values: dict, result: dict) -> dict:
+    """One row of a grid's table: the athlete, the grid values, the summary columns."""
+    row = {"athlete": result["athlete"]["name"], **values}
+    row.update({k: v for k, v in summary_row(result).items() if k not in ("athlete", "file")})
+    return canonical(row)
+
+
+def cell(v) -> str:
+    """A value as a CSV cell: empty for None, ``%g`` for floats (``repr`` below 1e-4)."""
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return f"{v:g}" if abs(v) >= 1e-4 or v == 0 else repr(v)
+    return str(v)
+
+
+def table_csv(rows: list[dict], columns: list[str]) -> str:
+    """CSV text (``\\n`` line ends) of ``rows`` in ``columns`` (missing values empty)."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n", extrasaction="ignore")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: cell(r.get(k)) for k in columns})
+    return buf.getvalue()

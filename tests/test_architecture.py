@@ -1,0 +1,210 @@
+"""The package's shape (ARCHITECTURE.md): layers imported downward only, small modules, thin pages.
+
+Every module of ``src/rcmodel`` is parsed with ``ast`` (imports inside functions included, so an
+import cycle cannot hide in a function body); the book's notebooks are parsed cell by cell.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from rcmodel import paper
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src" / "rcmodel"
+BOOK = ROOT / "book"
+MAX_LINES = 600
+
+#: Layer of each top-level part of the package; a module may import its own layer and the layers
+#: below it. The shared modules (rank 0) may be imported from anywhere and import no other layer.
+LAYERS = {"errors": 0, "io": 0, "paper": 0, "chunks": 0, "inputs": 1, "model": 2, "studies": 3,
+          "figures": 4, "report": 4, "apps": 5}
+#: The interactive page belongs to the widgets (apps): it may hold the callbacks the app needs.
+PAGES_WITH_CODE = {"interactive.ipynb"}
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for path in SRC.rglob("*.py"):
+        parts = list(path.relative_to(SRC.parent).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        out[".".join(parts)] = path
+    return out
+
+
+MODULES = _modules()
+
+
+def _layer(module: str) -> int | None:
+    """Rank of a module (``None`` for the package's own ``__init__``)."""
+    parts = module.split(".")
+    if len(parts) < 2:
+        return None
+    return LAYERS[parts[1]]
+
+
+def _imports(module: str, path: Path) -> set[str]:
+    """The rcmodel modules that ``module`` imports anywhere in its file (functions included)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name.startswith("rcmodel"))
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")
+                anchor = anchor[:len(anchor) - node.level + 1]
+                base = ".".join(anchor + ([base] if base else []))
+            if not base.startswith("rcmodel"):
+                continue
+            for alias in node.names:
+                sub = f"{base}.{alias.name}"
+                found.add(sub if sub in MODULES else base)
+    return {m for m in found if m in MODULES and m != module}
+
+
+GRAPH = {m: _imports(m, p) for m, p in MODULES.items()}
+
+
+def test_the_checker_sees_function_level_imports():
+    """Guards the checker itself: an import inside a function body counts as an edge."""
+    assert "rcmodel.studies.calibrate" in GRAPH["rcmodel.apps.cli"]   # imported in cmd_calibrate
+    assert any(GRAPH.values())
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if _layer(m) is not None))
+def test_imports_run_downward(module):
+    """Guards the layer order inputs -> model -> studies -> figures/report -> apps."""
+    rank = _layer(module)
+    upward = sorted(m for m in GRAPH[module] if (_layer(m) or 0) > rank
+                    or (rank == 0 and (_layer(m) or 0) > 0))
+    assert not upward, f"{module} (layer {rank}) imports {upward} from a higher layer"
+
+
+def test_no_import_cycle():
+    """Guards against cycles between modules, module-level or hidden inside functions."""
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(m):
+        state[m] = 1
+        stack.append(m)
+        for n in sorted(GRAPH[m]):
+            if state.get(n) == 1:
+                raise AssertionError("import cycle: " + " -> ".join(stack[stack.index(n):] + [n]))
+            if n not in state:
+                visit(n)
+        stack.pop()
+        state[m] = 2
+
+    for m in sorted(GRAPH):
+        if m not in state:
+            visit(m)
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_module_is_at_most_600_lines(module):
+    """Guards the module size limit of the house style (split by concern when it grows)."""
+    n = len(MODULES[module].read_text(encoding="utf-8").splitlines())
+    assert n <= MAX_LINES, f"{MODULES[module].relative_to(ROOT)} has {n} lines (limit {MAX_LINES})"
+
+
+def _paper_result_values() -> set[float]:
+    """The paper's distinctive result numbers (sec. 3 and 4), in mm and in m for the heights."""
+    vals = {paper.LONG_COARSE_V_MAX_M_S, paper.LONG_FINE_V_MAX_M_S, paper.SPRINT_START_T_100M_S,
+            paper.SPRINT_START_V_MAX_M_S, paper.SPRINT_OPT_T_100M_S, paper.SPRINT_OPT_V_MAX_M_S,
+            *paper.SAURET_V_MAX_M_S, paper.SAURET_BEST_T_100M_S}
+    for y_mm in (paper.LONG_FINE_SHOULDER_MM[1], paper.SPRINT_OPT_PELVIS_MM[1]):
+        vals |= {y_mm, y_mm / 1000}
+    return vals
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if m != "rcmodel.paper"))
+def test_paper_numbers_are_typed_only_in_paper_py(module):
+    """Guards one home per fact: code outside rcmodel.paper imports the paper's numbers."""
+    values = _paper_result_values()
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    typed = sorted({(n.lineno, n.value) for n in ast.walk(tree) if isinstance(n, ast.Constant)
+                    and type(n.value) in (int, float) and float(n.value) in values})
+    assert not typed, f"{module}: paper numbers typed at (line, value) {typed}"
+
+
+# --------------------------------------------------------------------------------------------
+# Notebooks: thin pages, no paper number typed in
+# --------------------------------------------------------------------------------------------
+
+def _paper_patterns():
+    """Text forms of the paper's result numbers (sec. 3 and 4), from :mod:`rcmodel.paper`.
+
+    The decimals (8.88, 21.21, ...) and the positions as printed ("(80, 332)") are distinctive;
+    small round numbers (20, 100) are not checked, they occur everywhere for other reasons.
+    """
+    values = [paper.LONG_COARSE_V_MAX_M_S, paper.LONG_FINE_V_MAX_M_S, paper.SPRINT_START_T_100M_S,
+              paper.SPRINT_START_V_MAX_M_S, paper.SPRINT_OPT_T_100M_S, paper.SPRINT_OPT_V_MAX_M_S,
+              *paper.SAURET_V_MAX_M_S, paper.SAURET_BEST_T_100M_S]
+    pats = [rf"(?<![\d.]){re.escape(f'{v:g}')}(?![\d])" for v in values]
+    for pos in (paper.LONG_COARSE_SHOULDER_MM, paper.LONG_FINE_SHOULDER_MM,
+                paper.SPRINT_START_PELVIS_MM, paper.SPRINT_OPT_PELVIS_MM):
+        pats.append(rf"\(\s*{pos[0]:g}(\.0)?\s*,\s*{pos[1]:g}(\.0)?\s*\)")
+    for y_mm in (paper.LONG_FINE_SHOULDER_MM[1], paper.SPRINT_OPT_PELVIS_MM[1]):
+        pats.append(rf"(?<![\d.])0?\.{y_mm:03.0f}(?!\d)")          # the same height in metres
+    lo, hi = paper.CONTACT_DEG
+    pats.append(rf"(?<!\d){lo:g}\s*(–|-|to)\s*{hi:g}(?!\d)")
+    return re.compile("|".join(f"(?:{p})" for p in pats))
+
+
+PAPER_TEXT = _paper_patterns()
+NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
+
+
+def _cells(path):
+    return json.loads(path.read_text(encoding="utf-8"))["cells"]
+
+
+def _python(source: str) -> str:
+    return "\n".join("" if line.lstrip().startswith(("%", "!")) else line
+                     for line in source.splitlines())
+
+
+def test_paper_pattern_catches_a_typed_number():
+    """Guards the notebook check itself: typed paper numbers are found, glued ones are not."""
+    assert PAPER_TEXT.search("V_PAPER = 8.88")
+    assert PAPER_TEXT.search("the paper's optimum (80, 332) mm")
+    assert PAPER_TEXT.search("shoulder(0.080, 0.332)")
+    assert PAPER_TEXT.search("contact 70–260°")
+    assert not PAPER_TEXT.search("{glue:text}`paper_long_fine_v_max_m_s` m/s at 18.88 s")
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_has_no_def_or_class(path):
+    """Guards thin pages: logic lives in rcmodel.studies / rcmodel.figures, not in a page."""
+    if path.name in PAGES_WITH_CODE:
+        pytest.skip("the interactive page is the widgets' (apps layer)")
+    bad = []
+    for i, cell in enumerate(_cells(path)):
+        if cell["cell_type"] != "code":
+            continue
+        tree = ast.parse(_python("".join(cell["source"])))
+        bad += [f"cell {i}: {type(n).__name__} {n.name}" for n in ast.walk(tree)
+                if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))]
+    assert not bad, f"{path.name}: " + "; ".join(bad)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_types_no_paper_number(path):
+    """Guards one home per fact: a page glues rcmodel.paper's numbers instead of typing them."""
+    bad = []
+    for i, cell in enumerate(_cells(path)):
+        for line in "".join(cell["source"]).splitlines():
+            m = PAPER_TEXT.search(line)
+            if m:
+                bad.append(f"cell {i}: {m.group(0)!r} in {line.strip()[:80]!r}")
+    assert not bad, f"{path.name}: " + "; ".join(bad)
