@@ -14,7 +14,7 @@ cycle_arms: 2                         # both arms push in racing (the paper mode
 hand_contact: grip                    # the hand only pushes; friction carries F_t
 grip_coefficient: 1.5                 # ASSUMPTION: no racing-glove value; skin on a grab rail 1.72 +- 0.16 dry, 1.42 +- 0.16 wet (Ergonomics 45:717, doi:10.1080/00140130210159247; A)
 out_of_plane_factor: 1.0              # off: Chenier et al. 2021 (Med Eng Phys 87:30) give 3-D forces but no out-of-plane share
-wheel_inertia_kg_m2: 0.065            # ASSUMPTION per rear wheel: no racing value found (everyday wheel 0.14 kg m2)
+wheel_inertia_kg_m2: 0.065            # ASSUMPTION per rear wheel: no racing value found; data/sources/literature.md proposes 0.06-0.07 [UNVERIFIED] for two light wheels (an everyday wheel: 0.1395 kg m2, open-source OCP code listed there)
 recovery_shoulder_speed_deg_s: 506.3  # peak shoulder angular velocity in recovery, elite Chinese racers at maximal speed (A)
 recovery_elbow_speed_deg_s: 465.6     # peak elbow angular velocity in recovery, same source (A)
 recovery_profile_factor: 1.875        # minimum-jerk peak/mean speed, Flash & Hogan 1985 J Neurosci 5:1688

@@ -337,6 +337,17 @@ def _commit(out: Path, outcome: Outcome, job: Job) -> list[Path]:
     return list(paths)
 
 
+def _outcomes(executor, task, payloads, *, bar, prog):
+    """Every task's outcome, in the order they finish; after the caller has handled one (it may
+    still turn it into a failure, e.g. a report that cannot be written), a failure is said in one
+    line and the progress bar ticks."""
+    for o in executors.run_all(executor, task, payloads, _lost):
+        yield o
+        if not o.ok:
+            _say(f"{prog}: error: {o.message}")
+        bar.update()
+
+
 def _run_reports(all_jobs, out, p, kw, *, executor, progress, prog) -> SweepReport:
     outcomes: dict[int, Outcome] = {}
     written: list[Path] = []
@@ -348,14 +359,11 @@ def _run_reports(all_jobs, out, p, kw, *, executor, progress, prog) -> SweepRepo
                 _say(f"{prog}: error: {j.error}")
                 bar.update()
         payloads = [(i, j, kw) for i, j in enumerate(all_jobs) if j.error is None]
-        for o in executors.run_all(executor, report_task, payloads, _lost):
+        for o in _outcomes(executor, report_task, payloads, bar=bar, prog=prog):
             if o.ok:
                 written += _commit(out, o, all_jobs[o.index])
             o.files = {}
             outcomes[o.index] = o
-            if not o.ok:
-                _say(f"{prog}: error: {o.message}")
-            bar.update()
     finally:
         bar.close()
     ordered = [outcomes[i] for i in range(len(all_jobs))]
@@ -437,11 +445,8 @@ def _run_grid(all_jobs, out, grids, p, *, executor, quick, progress, prog,
             bar.update()
         payloads = [(k, pj, {"params": p, "quick": quick, "model": model})
                     for k, (_, pj) in enumerate(points)]
-        for o in executors.run_all(executor, grid_task, payloads, _lost):
+        for o in _outcomes(executor, grid_task, payloads, bar=bar, prog=prog):
             results[o.index] = o
-            if not o.ok:
-                _say(f"{prog}: error: {o.message}")
-            bar.update()
     finally:
         bar.close()
     written: list[Path] = []

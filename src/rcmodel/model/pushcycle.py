@@ -35,8 +35,9 @@ time was found: T_min = 0.15 s is an ASSUMPTION (the same racers' 0.252 +- 0.103
 cycle).
 
 Mass: M = m_athlete + m_chair + 2 I_wheel / R_wheel^2 (two rear wheels). No racing-wheel inertia
-was found: I = 0.065 kg m^2 per wheel is an ASSUMPTION (a light racing wheel; an everyday wheel is
-0.14 kg m^2); the front wheel and the arms' own inertia are neglected.
+was found: I = 0.065 kg m^2 per wheel is an ASSUMPTION (a light racing wheel, inside the 0.06-0.07
+kg m^2 that ``data/sources/literature.md`` proposes unverified; an everyday wheel there is
+0.1395 kg m^2); the front wheel and the arms' own inertia are neglected.
 
 Cruising: the periodic cycle (speed at the end = speed at the catch) with the highest mean speed.
 The catch and release (``contact_rule: optimal``) are chosen on the 1 deg grid inside the reach

@@ -17,11 +17,12 @@ from rcmodel.inputs.config import Params, Setup
 from rcmodel.io import canonical
 from rcmodel.model import longdist, pushcruise, pushseat, pushsprint, resistance, search, sprint, wheelie
 
-#: Long-distance search: the paper's 20 mm then 2 mm grids and a continuous refinement; ``quick``
-#: uses 50 mm then 10 mm and no refinement (tests, previews).
-LONG_STEPS_MM = {False: (20.0, 2.0), True: (50.0, 10.0)}
+#: Long-distance search: the paper's grids (:data:`rcmodel.model.search.PAPER_GRIDS`) and a
+#: continuous refinement; ``quick`` is a coarser preview than ``search.QUICK_GRIDS`` (50 mm then
+#: 10 mm, no refinement), so that a quick report stays a few seconds (tests, previews).
+LONG_STEPS_MM = {False: search.PAPER_GRIDS.long_steps_mm, True: (50.0, 10.0)}
 #: Sprint pelvis search: the paper's grids and a refinement; ``quick``: 100 mm then 25 mm.
-SPRINT_STEPS_MM = {False: (20.0, 2.0), True: (100.0, 25.0)}
+SPRINT_STEPS_MM = {False: search.PAPER_GRIDS.sprint_steps_mm, True: (100.0, 25.0)}
 #: Push-recovery model's shoulder search (:func:`rcmodel.model.pushseat.optimise`): as the paper's.
 CYCLE_STEPS_MM = LONG_STEPS_MM
 #: Which race models a result holds (``rcmodel sweep --model``); ``both`` is the default.
