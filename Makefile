@@ -44,7 +44,7 @@ unit: $(STAMP)
 	$(call run_pytest,-m "not slow and not book and not browser")
 
 slow: $(STAMP)
-	$(call run_pytest,-m "slow and not book and not browser")
+	$(call run_pytest,-n 2 --dist loadgroup -m "slow and not book and not browser")
 
 pytest: unit slow
 
