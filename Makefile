@@ -70,9 +70,12 @@ book-only: $(STAMP)
 	@test -f book/athletes/index.md || $(MAKE) --no-print-directory sweep
 	@$(MAKE) --no-print-directory book-build
 
-# --all re-reads every page (cheap: unchanged notebooks come from the cache), so no page is left
-# from an earlier build; materialise puts the cached outputs into _build/jupyter_execute.
+# nbcache execute runs the notebooks missing from the cache two at a time (the build would run
+# them one by one); --all re-reads every page (cheap: unchanged notebooks come from the cache), so
+# no page is left from an earlier build; materialise puts the cached outputs into
+# _build/jupyter_execute.
 book-build: $(STAMP)
+	$(BIN)/python book/_ext/nbcache.py execute
 	$(BIN)/jupyter-book build . --all -W --keep-going
 	$(BIN)/python book/_ext/nbcache.py materialise
 	$(BIN)/python book/_ext/check_site.py $(SITE)
