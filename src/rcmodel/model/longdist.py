@@ -74,8 +74,15 @@ def _solve_generic(t, e0, e2, *, tol_m_s):
     return np.where(ok, 0.5 * (lo + hi), 0.0), reason
 
 
+#: Positions per block of :func:`max_speed`: small inputs (searches, lines) in blocks of 256, so
+#: that both threads get work; maps in blocks of 1024, which spend less of their time in the
+#: solver's per-block Python steps (the 2 mm map: about 0.40 s instead of 0.55 s, a new process
+#: on 2 cores, benchmarks/bench_longdist.py).
+SMALL_CHUNK, MAP_CHUNK = 256, 1024
+
+
 def max_speed(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step_m_s=0.01,
-              dtype=None, chunk=256, workers=None) -> SpeedResult:
+              dtype=None, chunk=None, workers=None) -> SpeedResult:
     """v_max [m/s] at shoulder position(s) [m] (broadcast, any shape), with reason codes.
 
     Parameters
@@ -90,7 +97,9 @@ def max_speed(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step
         Precision of the terms; None: float32 from :data:`rcmodel.model.speedroot.FLOAT32_FROM`
         positions on (v within 1e-5 m/s of float64), float64 below.
     chunk, workers : int
-        Positions per block and threads (NumPy releases the GIL); defaults use every core.
+        Positions per block and threads (NumPy releases the GIL); defaults use every core, and
+        blocks of :data:`SMALL_CHUNK` positions, :data:`MAP_CHUNK` from
+        :data:`rcmodel.model.speedroot.FLOAT32_FROM` positions on.
     """
     v, reason, _ = _solve(setup, params, shoulder_x_m, shoulder_y_m, method=method,
                           step_m_s=step_m_s, dtype=dtype, chunk=chunk, workers=workers)
@@ -98,7 +107,7 @@ def max_speed(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step
 
 
 def _solve(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step_m_s=0.01,
-           dtype=None, chunk=256, workers=None, speed_m_s=None):
+           dtype=None, chunk=None, workers=None, speed_m_s=None):
     """(v_max, reason, W at ``speed_m_s`` or None), each of the broadcast shape, from one set of
     terms per block of positions."""
     if method not in ("exact", "incremental"):
@@ -108,6 +117,8 @@ def _solve(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step_m_
     xs, ys = xs.reshape(-1), ys.reshape(-1)
     if dtype is None:
         dtype = np.float32 if xs.size >= speedroot.FLOAT32_FROM else np.float64
+    if chunk is None:
+        chunk = MAP_CHUNK if xs.size >= speedroot.FLOAT32_FROM else SMALL_CHUNK
     e0, e2 = energy_needed_coefficients(setup)
     model = strength.for_setup(setup, params)
 
