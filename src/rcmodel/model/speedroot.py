@@ -60,12 +60,17 @@ class Rows:
                     self.reach_any, self.balance)
 
 
-def rows(setup, params, shoulder_x_m, shoulder_y_m, *, model, dtype=np.float32) -> Rows:
+def rows(setup, params, shoulder_x_m, shoulder_y_m, *, model, dtype=np.float32,
+         beta_rad=None) -> Rows:
     """:class:`Rows` of the shoulder positions (1-D arrays [m]) of an athlete and parameter set.
 
-    ``model`` is the (separable) torque model, :func:`rcmodel.model.strength.for_setup`.
+    ``model`` is the (separable) torque model, :func:`rcmodel.model.strength.for_setup`;
+    ``beta_rad`` the torso angle, scalar or one per position (default: the seat's), as in
+    :func:`lean_kinematics`. The sprint's torso search packs these rows too
+    (:class:`rcmodel.model.torso_search.CycleRows`).
     """
-    kin = lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dtype=dtype)
+    kin = lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dtype=dtype,
+                          beta_rad=beta_rad)
     return rows_from_kinematics(kin, model, params, wheel_radius_m=setup.chair.wheel_radius_m)
 
 
@@ -80,8 +85,13 @@ class LeanKinematics:
     reachable: np.ndarray
 
 
-def lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, *, dtype=np.float32):
+def lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, *, dtype=np.float32,
+                    beta_rad=None):
     """The Annex angles delta, gamma, their alpha derivatives and the reach mask (1-D inputs [m]).
+
+    ``beta_rad``: the torso angle [rad], a scalar or one per position (the sprint's rows); the
+    seat's ``torso_deg`` by default. A position whose torso angle is outside ``limits.torso_deg``
+    reaches nothing, as in :func:`rcmodel.model.kinematics.arm`.
 
     The formulas of :func:`rcmodel.model.kinematics.arm` (same names), evaluated in place and
     only for what :func:`rows_from_kinematics` reads (equal to ``arm`` to rounding, tested):
@@ -94,13 +104,18 @@ def lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, *, dtype=np.float
     d delta/d alpha = (d c_eps/d alpha) / sin(eps) - (D R cos(nu) - R^2) / L^2.
     """
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, np.dtype(dtype))
+        return _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, np.dtype(dtype),
+                                beta_rad)
 
 
-def _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dt):
+def _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dt, beta_rad=None):
     a, ch, lim = setup.athlete, setup.chair, setup.limits
     la, lf, r = a.arm_length_m, a.forearm_length_m, ch.rim_radius_m
-    beta = np.deg2rad(setup.seat.torso_deg)
+    if beta_rad is None:
+        beta = np.float64(np.deg2rad(setup.seat.torso_deg))
+    else:   # one per position: a column against the alpha steps
+        beta = np.asarray(beta_rad, float)
+        beta = beta if beta.ndim == 0 else beta.reshape(-1, 1)
     x = np.asarray(shoulder_x_m, dtype=float)
     if params.shoulder_x == "backward":   # as kinematics.for_setup
         x = -x
@@ -130,7 +145,7 @@ def _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dt):
     np.clip(c_eps, -1, 1, out=c_eps)
     gamma = np.arccos(c_gamma)
     delta = np.arccos(c_eps)
-    np.subtract(inc - dt.type(beta), delta, out=delta)
+    np.subtract(inc - np.asarray(beta, dt), delta, out=delta)
     delta -= np.arctan2(sin_nu * dt.type(r), dist - cos_nu * dt.type(r))
     # derivatives with respect to alpha (d nu / d alpha = 1); 0 where the triangle does not close
     dr_sin = sin_nu
@@ -169,8 +184,7 @@ def _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dt):
         reach &= v >= np.deg2rad(np.float64(lo)) - tol   # compared in float64, as arm() does
         reach &= v <= np.deg2rad(np.float64(hi)) + tol
     lo_t, hi_t = np.deg2rad(lim.torso_deg)
-    if not lo_t - tol <= beta <= hi_t + tol:
-        reach[:] = False
+    reach &= (beta >= lo_t - tol) & (beta <= hi_t + tol)
     if params.inc_form == "literal":
         reach &= np.isfinite(inc)
     return LeanKinematics(delta=delta, gamma=gamma, d_delta=d_delta, d_gamma=d_gamma,

@@ -84,7 +84,7 @@ import numpy as np
 from rcmodel import chunks, errors
 from rcmodel.errors import InputError
 from rcmodel.inputs import choices
-from rcmodel.model import cycle, kinematics, search, strength
+from rcmodel.model import cycle, kinematics, search, speedroot, strength
 from rcmodel.model.kinematics import STEP_RAD
 from rcmodel.model.resistance import cycle_distance_m, energy_needed_coefficients
 from rcmodel.model.torso_search import BestTorsoPerCycle, BestTorsoPerStep, CycleRows
@@ -159,10 +159,14 @@ def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERM
     for i in range(0, max(P, 1), sub):
         sx, sy = kinematics.shoulder_from_pelvis(px[i:i + sub, None], py[i:i + sub, None],
                                                  beta_rad, setup.athlete.torso_length_m)
-        parts.append(cycle.terms(setup, params, sx, sy,
-                                 beta_rad=np.broadcast_to(beta_rad, sx.shape), dtype=dtype,
-                                 torque_model=model))
-    rows = CycleRows(parts, betas.size, pack=pack)
+        beta_rows = np.broadcast_to(beta_rad, sx.shape)
+        if pack:   # only the solver's coefficients (no traces): speedroot's lean path
+            parts.append(speedroot.rows(setup, params, sx.reshape(-1), sy.reshape(-1),
+                                        model=model, dtype=dtype, beta_rad=beta_rows.reshape(-1)))
+        else:
+            parts.append(cycle.terms(setup, params, sx, sy, beta_rad=beta_rows, dtype=dtype,
+                                     torque_model=model))
+    rows = CycleRows(parts, betas.size, pack=pack, model=model)
     rule = BestTorsoPerStep(rows, betas) if torso_rule == "step" else BestTorsoPerCycle(rows, betas)
     e0, e2 = energy_needed_coefficients(setup)
     m = setup.total_mass_kg
@@ -244,7 +248,7 @@ class SprintMap:
 
 
 def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None,
-                  start_rule=None, dtype=np.float32, chunk=8, workers=None) -> SprintMap:
+                  start_rule=None, dtype=np.float32, chunk=16, workers=None) -> SprintMap:
     """The race at many pelvis positions [m] (broadcast, any shape): times, v_max, reasons.
 
     Parameters

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rcmodel.model import cycle
+from rcmodel.model import cycle, speedroot
 
 _TINY = np.nextafter(0.0, 1.0)        # the smallest positive float64
 
@@ -42,14 +42,18 @@ class CycleRows:
     :class:`BestTorsoPerStep`) use the unpacked terms ``t``, kept when the block is a single part.
     """
 
-    def __init__(self, parts, n_beta: int, *, pack=True):
+    def __init__(self, parts, n_beta: int, *, pack=True, model=None):
         parts = list(parts)
-        self.t = parts[0] if len(parts) == 1 else None
+        lean = isinstance(parts[0], speedroot.Rows)
+        self.t = parts[0] if len(parts) == 1 and not lean else None
         self.B = n_beta
         self.reach_any = np.concatenate(
-            [p.reach.any(axis=-1).reshape(-1, n_beta) for p in parts], axis=0)
+            [(p.reach_any if lean else p.reach.any(axis=-1)).reshape(-1, n_beta) for p in parts],
+            axis=0)
         self.P = self.reach_any.shape[0]
-        model = parts[0].model
+        if lean and model is None:
+            raise ValueError("CycleRows of speedroot.Rows parts need their torque model")
+        model = model if lean else parts[0].model
         self.separable = model.separable
         # W(v) is non-increasing in v when every velocity factor is (b <= c): bounds are valid
         self.monotone = bool(self.separable and np.all(model.vf_b <= model.vf_c))
@@ -73,17 +77,23 @@ class CycleRows:
     def _pack(t):
         """(A, BS, CS) of one part, cropped to the entries where some row does work.
 
+        A part is :class:`rcmodel.model.cycle.CycleTerms` or the same coefficients built lean,
+        :class:`rcmodel.model.speedroot.Rows` (A, B = b s, C = c s; the sprint's path).
         Cropping the columns no row of the sub-block uses (about a third, the no-contact range)
         costs one pass; packing every row to its own entries costs more than it saves.
         """
-        n = t.amp.shape[-2] * t.amp.shape[-1]
-        amp = t.amp.reshape(-1, n)
-        s = t.speed_per_v.reshape(-1, n)
+        if isinstance(t, speedroot.Rows):
+            rows = t.amp.shape[0]
+            amp, bs, cs = (a.reshape(rows, -1) for a in (t.amp, t.b, t.c))
+        else:
+            n = t.amp.shape[-2] * t.amp.shape[-1]
+            amp = t.amp.reshape(-1, n)
+            s = t.speed_per_v.reshape(-1, n)
+            bs, cs = t.vf_b.reshape(-1, n) * s, t.vf_c.reshape(-1, n) * s
         cols = np.flatnonzero((amp > 0).any(axis=0))
         if cols.size == 0:
             cols = np.zeros(1, dtype=np.intp)
-        return (amp[:, cols], (t.vf_b.reshape(-1, n) * s)[:, cols],
-                (t.vf_c.reshape(-1, n) * s)[:, cols])
+        return amp[:, cols], bs[:, cols], cs[:, cols]
 
     def work(self, rows, v):
         """W [J] of ``rows`` (indices into pelvis * B + beta, or None for all) at speeds ``v``."""
