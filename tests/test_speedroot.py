@@ -56,6 +56,23 @@ def test_lean_kinematics_equal_the_annex_kinematics():
         assert np.isfinite(getattr(lean, name)).all(), name
 
 
+def test_lean_kinematics_take_one_torso_angle_per_position():
+    """The sprint's rows: a torso angle per position, as kinematics.arm takes it; an angle
+    outside limits.torso_deg reaches nothing."""
+    setup, params = load()
+    lo, hi = setup.limits.torso_deg
+    betas = np.deg2rad(np.array([lo, 0.5 * (lo + hi), hi, hi + 5.0, lo - 5.0, lo, hi, 0.3 * hi]))
+    full = kinematics.for_setup(setup, XS, YS, beta_rad=betas)
+    lean = speedroot.lean_kinematics(setup, params, XS, YS, dtype=np.float64, beta_rad=betas)
+    np.testing.assert_array_equal(lean.reachable, full.reachable)
+    assert not lean.reachable[3].any() and not lean.reachable[4].any()
+    assert lean.reachable[[0, 1, 2]].any(axis=1).all()
+    m = full.reachable
+    for name in ("delta", "gamma", "d_delta", "d_gamma"):
+        np.testing.assert_allclose(getattr(lean, name)[m], getattr(full, name)[m], rtol=1e-9,
+                                   atol=1e-9, err_msg=name)
+
+
 @pytest.mark.parametrize("changes", VARIANTS, ids=lambda c: ",".join(c) or "default")
 def test_newton_root_equals_a_plain_bisection_of_the_cycle_terms(changes):
     """v_max from the lean terms = 60 halvings of W(v) - E_n(v) on cycle.terms (float64)."""
