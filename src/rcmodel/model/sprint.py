@@ -145,7 +145,15 @@ class _Race:
     betas_deg: np.ndarray
 
 
-def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERMS_BLOCK) -> _Race:
+def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERMS_BLOCK,
+          lean=False) -> _Race:
+    """The race of each pelvis position, cycle by cycle, with the best torso angle per cycle.
+
+    ``lean``: build the packed rows straight from :func:`rcmodel.model.speedroot.rows` (maps:
+    times only) instead of :func:`rcmodel.model.cycle.terms`, whose traces a single race's step
+    energies read (``rows.steps``). Only where the rows are packed (separable model, not the
+    ``step`` rule).
+    """
     px, py = np.asarray(px, float).reshape(-1), np.asarray(py, float).reshape(-1)
     P = px.size
     betas = (np.array([float(setup.seat.torso_deg)]) if torso_rule == "fixed"
@@ -160,7 +168,7 @@ def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERM
         sx, sy = kinematics.shoulder_from_pelvis(px[i:i + sub, None], py[i:i + sub, None],
                                                  beta_rad, setup.athlete.torso_length_m)
         beta_rows = np.broadcast_to(beta_rad, sx.shape)
-        if pack:   # only the solver's coefficients (no traces): speedroot's lean path
+        if pack and lean:   # only the solver's coefficients (no traces)
             parts.append(speedroot.rows(setup, params, sx.reshape(-1), sy.reshape(-1),
                                         model=model, dtype=dtype, beta_rad=beta_rows.reshape(-1)))
         else:
@@ -278,7 +286,8 @@ def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, to
     def block(sl):
         if sl.stop <= sl.start:
             return np.zeros(0), np.zeros(0), np.zeros(0, dtype="<U8"), 0
-        race = _race(setup, params, xs[sl], ys[sl], N, torso_rule=torso, dtype=dtype, model=model)
+        race = _race(setup, params, xs[sl], ys[sl], N, torso_rule=torso, dtype=dtype, model=model,
+                     lean=True)
         _, t_fin, _, v_max, _, _ = _timing(race.v, race.reason, distance_m, d, start)
         return t_fin, v_max, race.reason, getattr(race.rule, "evaluations", 0)
 
