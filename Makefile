@@ -41,10 +41,12 @@ lint: $(STAMP)
 	$(BIN)/actionlint .github/workflows/*.yml
 
 unit: $(STAMP)
-	$(call run_pytest,-m "not slow and not book and not browser")
+	$(call run_pytest,-n 2 -m "not slow and not book and not browser")
 
+# both cores, one test file per worker at a time (each file's module fixtures run once; xdist's
+# loadgroup no longer groups under pytest 9.2: pytest-dev/pytest-xdist#1386)
 slow: $(STAMP)
-	$(call run_pytest,-n 2 --dist loadgroup -m "slow and not book and not browser")
+	$(call run_pytest,-n 2 --dist loadfile -m "slow and not book and not browser")
 
 pytest: unit slow
 
