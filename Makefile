@@ -12,7 +12,7 @@ define run_pytest
 	  exit $$rc; }
 endef
 
-.PHONY: help install test lint unit slow pytest nbtest site-test book book-only book-build live \
+.PHONY: help install bytecode test lint unit slow pytest nbtest site-test book book-only book-build live \
 	sweep bench clean
 
 help:
@@ -34,7 +34,12 @@ install: $(STAMP)
 # make test: linters, unit tests (<= 60 s), the slow group, then the book built once (the sweep
 # once if its reports are missing, every notebook executed once through jupyter-cache) and
 # tested as it will be published: the executed notebooks' outputs, then the site in a browser.
-test: lint unit slow site-test
+test: lint bytecode unit slow site-test
+
+# pip byte-compiles a regular install; an editable one is compiled again by every process when
+# PYTHONDONTWRITEBYTECODE is set (as on the development machine): ~50 ms per command-line run.
+bytecode: $(STAMP)
+	@$(BIN)/python -m compileall -q src
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks book
@@ -90,7 +95,7 @@ sweep: $(STAMP)
 live: $(STAMP)
 	$(BIN)/voila book/interactive.ipynb --port=8866 --Voila.ip=127.0.0.1 --no-browser
 
-bench: $(STAMP)
+bench: bytecode
 	@fail=0; for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || fail=1; done; \
 	exit $$fail
 
