@@ -37,7 +37,7 @@ install: $(STAMP)
 test: lint bytecode unit slow site-test
 
 # pip byte-compiles a regular install; an editable one is compiled again by every process when
-# PYTHONDONTWRITEBYTECODE is set (as on the development machine): ~50 ms per command-line run.
+# PYTHONDONTWRITEBYTECODE is set (as on the development machine): ~0.1 s per command-line run.
 bytecode: $(STAMP)
 	@$(BIN)/python -m compileall -q src
 

@@ -90,6 +90,14 @@ def clear_stale(build: Path) -> str:
             "HTML and athlete reports")
 
 
+def _execute_config(root: Path) -> dict:
+    """The ``execute`` section of ``_config.yml`` (what myst-nb reads as its execution options)."""
+    import yaml
+
+    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
+    return config.get("execute") or {}
+
+
 def book_notebooks(root: Path = ROOT) -> list[Path]:
     """The ``.ipynb`` pages of ``_toc.yml`` that the book executes (``execute.exclude_patterns``
     of ``_config.yml`` left out), in the order of the table of contents."""
@@ -98,8 +106,7 @@ def book_notebooks(root: Path = ROOT) -> list[Path]:
     import yaml
 
     toc = yaml.safe_load((root / "_toc.yml").read_text(encoding="utf-8"))
-    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
-    excluded = (config.get("execute") or {}).get("exclude_patterns") or []
+    excluded = _execute_config(root).get("exclude_patterns") or []
     files: list[str] = []
 
     def walk(node):
@@ -141,12 +148,10 @@ def execute(build: Path, jobs: int = JOBS, root: Path = ROOT) -> str:
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     import nbformat
-    import yaml
     from jupyter_cache import get_cache
     from jupyter_cache.base import CacheBundleIn
 
-    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
-    timeout_s = int((config.get("execute") or {}).get("timeout", 30))
+    timeout_s = int(_execute_config(root).get("timeout", 30))
     cache = get_cache(build / ".jupyter_cache")
     todo = []
     for path in book_notebooks(root):

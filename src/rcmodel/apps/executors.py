@@ -103,29 +103,21 @@ class LocalExecutor:
 
 
 def _probe(address: str, timeout_s: float = 5.0) -> None:
-    """Fail at once when nothing listens at a ``tcp://HOST:PORT`` address.
+    """One plain TCP connect to a ``tcp://HOST:PORT`` address (raises OSError or ValueError).
 
     ``distributed.Client`` retries a refused connection until its timeout (30 s here), so a mistyped
-    port would look like a hang; one plain TCP connect tells a refusal or an unknown host in
-    milliseconds. Other address schemes (``tls://``, ``inproc://``) are left to the client.
+    port would look like a hang; the connect tells a refusal or an unknown host in milliseconds.
+    Other address schemes (``tls://``, ``inproc://``) are left to the client.
     """
     import socket
     from urllib.parse import urlsplit
 
     if not address.startswith("tcp://"):
         return
-    try:
-        where = urlsplit(address)
-        host, port = where.hostname, where.port
-    except ValueError as exc:
-        raise InputError(f"--scheduler {address}: cannot connect (bad address: {exc})") from None
-    if not host or port is None:
-        raise InputError(f"--scheduler {address}: cannot connect (expected tcp://HOST:PORT)")
-    try:
-        socket.create_connection((host, port), timeout=timeout_s).close()
-    except OSError as exc:
-        raise InputError(f"--scheduler {address}: cannot connect "
-                         f"({type(exc).__name__}: {str(exc)[:120]})") from None
+    where = urlsplit(address)
+    if not where.hostname or where.port is None:   # .port raises ValueError when out of range
+        raise ValueError("expected tcp://HOST:PORT")
+    socket.create_connection((where.hostname, where.port), timeout=timeout_s).close()
 
 
 class DaskExecutor:
@@ -137,8 +129,8 @@ class DaskExecutor:
         except ImportError:
             raise InputError(f"--scheduler {address}: needs dask.distributed "
                              "(pip install 'dask[distributed]')") from None
-        _probe(address)
         try:
+            _probe(address)
             self.client = Client(address, timeout=timeout_s, set_as_default=True)
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"--scheduler {address}: cannot connect "
