@@ -12,7 +12,9 @@ References, in the same process:
 
 The whole ``rcmodel map`` command (a new process: start-up, imports, the map with W at 8.88 m/s
 from the same terms, the CSV written) is timed on the same grid (median of 3 runs) against that
-bisection, and its v_max column is checked against it.
+bisection, and its v_max column is checked against it. The machine is shared and its speed
+drifts within a minute, so the two are interleaved: a third of the bisection, one map run,
+three times (the bisection's time is the sum of its thirds).
 
 Targets: map <= 1.0 s wall on this 2-core machine, >= 1000x faster than the scalar loop, peak
 memory <= 2 GB (issue "Long-distance model"); the whole ``rcmodel map`` process >= 15x faster than
@@ -118,14 +120,24 @@ def rcmodel_command() -> list[str]:
     return [str(script)] if script.is_file() else [sys.executable, "-m", "rcmodel.apps.cli"]
 
 
-def time_cli_map(runs=3):
-    """(wall times [s], CPU times [s], v_max (ny, nx) from the CSV) of ``rcmodel map`` runs."""
-    walls, cpus = [], []
+def time_cli_and_bisection(setup, params, xx_mm, yy_mm, rounds=3):
+    """Interleaved, so that both see the same machine: ``rounds`` times, the bisection over one
+    ``rounds``-th of the grid's rows, then one whole ``rcmodel map`` run.
+
+    Returns (bisection v_max over the whole grid, its wall and CPU times [s] summed over the
+    parts, the map runs' wall and CPU times [s], v_max (ny, nx) from the last CSV).
+    """
+    walls, cpus, parts = [], [], []
+    t_bis = c_bis = 0.0
     with tempfile.TemporaryDirectory(prefix="bench_map.") as tmp:
         out = Path(tmp) / "map.csv"
         cmd = [*rcmodel_command(), "map", "--x-mm", "-100", "200", "--y-mm", "200", "500",
                "--step-mm", "2", "--csv", str(out)]
-        for _ in range(runs):
+        for rows in np.array_split(np.arange(xx_mm.shape[0]), rounds):
+            t0, c0 = time.perf_counter(), time.process_time()
+            parts.append(bisection_map(setup, params, xx_mm[rows] / 1000, yy_mm[rows] / 1000))
+            t_bis += time.perf_counter() - t0
+            c_bis += time.process_time() - c0
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(cmd, check=True)
@@ -133,7 +145,8 @@ def time_cli_map(runs=3):
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
         data = np.loadtxt(out, delimiter=",", skiprows=1)
-    return walls, cpus, data[:, 2].reshape(151, 151)
+    return (np.concatenate(parts), t_bis, c_bis, walls, cpus,
+            data[:, 2].reshape(xx_mm.shape))
 
 
 def main() -> int:
@@ -164,12 +177,10 @@ def main() -> int:
     got = res.v_max_m_s.flat[sample]
     agree = bool(np.all((np.array(ref) - got >= -2e-3) & (np.array(ref) - got <= 0.01 + 2e-3)))
 
-    # a plain vectorised bisection over the whole grid (float64, 40 halvings of [0, 15] m/s)
-    t0, c0 = time.perf_counter(), time.process_time()
-    bis = bisection_map(setup, params, xx / 1000, yy / 1000)
-    t_bis, c_bis = time.perf_counter() - t0, time.process_time() - c0
+    # a plain vectorised bisection over the whole grid (float64, 40 halvings of [0, 15] m/s),
+    # in three parts, each followed by one whole rcmodel map run
+    bis, t_bis, c_bis, cli_walls, cli_cpus, cli_v = time_cli_and_bisection(setup, params, xx, yy)
     bis_agree = float(np.max(np.abs(bis - res.v_max_m_s)))
-    cli_walls, cli_cpus, cli_v = time_cli_map()
     t_cli = statistics.median(cli_walls)
     cli_ratio = t_bis / t_cli
     cli_agree = float(np.max(np.abs(bis - cli_v)))
@@ -178,7 +189,8 @@ def main() -> int:
     print(f"map: {n} positions x 360 alpha in {t_map:.3f} s (best of 3; runs {times})")
     print(f"scalar paper-style loop: {t_scalar:.0f} s for the grid (scaled from {len(sample)} "
           f"positions); speed-up {ratio:.0f}x")
-    print(f"vectorised bisection (float64, 40 halvings): {t_bis:.2f} s; exact solver is "
+    print(f"vectorised bisection (float64, 40 halvings; three interleaved parts): {t_bis:.2f} s; "
+          f"exact solver is "
           f"{t_bis / t_map:.1f}x faster; max difference {bis_agree:.1e} m/s")
     print(f"rcmodel map (whole process, CSV with W at 8.88 m/s): {t_cli:.2f} s (median of "
           f"{len(cli_walls)}: {', '.join(f'{w:.2f}' for w in cli_walls)}); the bisection takes "

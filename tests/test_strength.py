@@ -115,3 +115,22 @@ def test_every_coefficient_row_has_a_source():
     for name in ("anderson_gymnast.csv", "separable_gymnast.csv"):
         df = pd.read_csv(strength.STRENGTH_DIR / name)
         assert df["source"].str.len().min() > 10
+
+
+@pytest.mark.parametrize("kind", ["anderson", "separable"])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_angle_torque_by_sign_picks_flexion_or_extension(kind, dtype):
+    """The select-free form equals angle_torque of the flexor where sign < 0 and of the
+    extensor where sign > 0, for both joints and both angle kinds (cosine, gaussian)."""
+    model = getattr(strength, kind)(70.0, 1.75)
+    rng = np.random.default_rng(1)
+    q = rng.uniform(-1.0, 3.0, (5, 40)).astype(dtype)
+    sign = rng.choice([-1.0, 1.0], q.shape).astype(dtype)
+    for joint in (0, 1):
+        flex, ext = 2 * joint + strength.FLEXION, 2 * joint + strength.EXTENSION
+        got = model.angle_torque_by_sign(flex, ext, q, sign)
+        want = np.where(sign < 0, model.angle_torque(flex, q), model.angle_torque(ext, q))
+        assert got.dtype == dtype
+        tol = 1e-12 if dtype == np.float64 else 2e-5
+        np.testing.assert_allclose(got, want, rtol=tol, atol=tol * 100)
+        assert not np.array_equal(model.angle_torque(flex, q), model.angle_torque(ext, q))

@@ -184,7 +184,9 @@ def _lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dt, beta_rad=Non
         reach &= v >= np.deg2rad(np.float64(lo)) - tol   # compared in float64, as arm() does
         reach &= v <= np.deg2rad(np.float64(hi)) + tol
     lo_t, hi_t = np.deg2rad(lim.torso_deg)
-    reach &= (beta >= lo_t - tol) & (beta <= hi_t + tol)
+    torso_ok = (beta >= lo_t - tol) & (beta <= hi_t + tol)
+    if np.ndim(torso_ok) or not torso_ok:   # one torso angle for all: no pass when it is allowed
+        reach &= torso_ok
     if params.inc_form == "literal":
         reach &= np.isfinite(inc)
     return LeanKinematics(delta=delta, gamma=gamma, d_delta=d_delta, d_gamma=d_gamma,
@@ -202,34 +204,42 @@ def rows_from_kinematics(kin, model, params, *, wheel_radius_m) -> Rows:
     dt = kin.delta.dtype
     n = kin.delta.shape[-1]
     reach = kin.reachable.reshape(-1, n)
-    shape = (reach.shape[0], 2, n)
-    amp, b, c, k = (np.empty(shape, dt) for _ in range(4))
     flip = params.push_direction == "increasing"
-    per_v = dt.type(params.velocity_scale / wheel_radius_m)
+    if params.sign_rule not in ("concentric", "push"):
+        raise ValueError(f"sign_rule = {params.sign_rule!r}: allowed 'concentric' or 'push'")
+    per_v = params.velocity_scale / wheel_radius_m / STEP_RAD
+    parts = {"amp": [], "b": [], "c": [], "k": []}   # per joint, contiguous (P, n)
     # joint angle in the strength convention and dq/d alpha (the hand moves to decreasing alpha:
     # a joint flexes where dq/d alpha < 0; "increasing" flips every joint's direction)
     joints = ((kin.delta, kin.d_delta), (dt.type(np.pi) - kin.gamma, -kin.d_gamma))
     for j, (q, dq) in enumerate(joints):
         q, dq = q.reshape(reach.shape), dq.reshape(reach.shape)
-        flexing = (dq > 0) if flip else (dq < 0)
+        # signed step dq/d alpha Delta alpha: < 0 where the joint flexes, > 0 where it extends
+        step = dq * dt.type(-STEP_RAD if flip else STEP_RAD)
         allowed = reach
         if params.sign_rule == "push":    # shoulder flexion and elbow extension only
-            allowed = reach & (flexing if j == strength.SHOULDER else ~flexing)
-        elif params.sign_rule != "concentric":
-            raise ValueError(f"sign_rule = {params.sign_rule!r}: allowed 'concentric' or 'push'")
+            allowed = reach & ((step < 0) if j == strength.SHOULDER else ~(step < 0))
+        step *= allowed
+        # a step of exactly 0 counts as extension in cycle.terms; its weight s is 0 either way
+        sign = np.sign(step)
+        s = np.abs(step)                  # |dq/d alpha| Delta alpha (0 where not allowed)
         flex, ext = 2 * j + strength.FLEXION, 2 * j + strength.EXTENSION
-        s = np.abs(dq)                    # |dq/d alpha| Delta alpha (0 where not allowed)
-        s *= allowed
-        s *= dt.type(STEP_RAD)
-        np.multiply(np.where(flexing, model.angle_torque(flex, q), model.angle_torque(ext, q)),
-                    s, out=amp[:, j])
-        # B = b s_v, C = c s_v with s_v = |dq/d alpha| per_v = s per_v / Delta alpha
-        to_speed = per_v / dt.type(STEP_RAD)
-        for out, coef in ((b[:, j], model.vf_b), (c[:, j], model.vf_c)):
-            np.multiply(np.where(flexing, dt.type(coef[flex] * to_speed),
-                                 dt.type(coef[ext] * to_speed)), s, out=out)
-        np.subtract(b[:, j], c[:, j], out=k[:, j])
-        k[:, j] *= amp[:, j]
+        amp = model.angle_torque_by_sign(flex, ext, q, sign)
+        amp *= s
+        # B = b s_v, C = c s_v with s_v = |dq/d alpha| per_v = s per_v / Delta alpha; the
+        # coefficient of the actuator in use is (x_f + x_e) / 2 - sign (x_f - x_e) / 2
+        for name, coef in (("b", model.vf_b), ("c", model.vf_c)):
+            cf, ce = coef[flex] * per_v, coef[ext] * per_v
+            out = s * dt.type((cf + ce) / 2)
+            out -= step * dt.type((cf - ce) / 2)
+            parts[name].append(out)
+        k = parts["b"][-1] - parts["c"][-1]
+        k *= amp
+        parts["amp"].append(amp)
+        parts["k"].append(k)
+    # computed joint by joint in contiguous arrays, then laid out (P, 2, n): cheaper than
+    # computing in strided views of the result
+    amp, b, c, k = (np.stack(parts[name], axis=1) for name in ("amp", "b", "c", "k"))
     balance = None
     if params.energy_per == "push_arc":
         # E_n per push arc: W = E_n m/n <=> (n/m) W = E_n, m the contact steps (longdist)

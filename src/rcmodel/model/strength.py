@@ -154,6 +154,40 @@ class TorqueModel:
             g = np.exp(-(((q - p[..., 0]) / p[..., 1]) ** 2))
         return tau * g
 
+    def angle_torque_by_sign(self, flexion, extension, q_rad, sign):
+        """T_iso g(q) [N m] of actuator ``flexion`` where ``sign`` < 0 and of ``extension`` where
+        ``sign`` > 0 (``sign`` in {-1, 0, 1}, an array like ``q_rad``; where it is 0 the value is
+        that of neither, and callers weight it by 0). ``flexion``, ``extension``: actuator
+        indices, scalars or arrays that broadcast against ``q_rad`` (one per joint).
+
+        Equal to :meth:`angle_torque` to rounding, with one evaluation of g instead of two: each
+        parameter p is taken as (p_f + p_e) / 2 - sign (p_f - p_e) / 2, arithmetic in q's
+        precision instead of a select.
+        """
+        q = np.asarray(q_rad)
+        dt = q.dtype
+
+        def pick(values):
+            vf, ve = np.asarray(values, float)[flexion], np.asarray(values, float)[extension]
+            out = sign * (-(vf - ve) / 2).astype(dt)
+            out += ((vf + ve) / 2).astype(dt)
+            return out
+
+        p0, p1 = pick(self.angle_params[:, 0]), pick(self.angle_params[:, 1])
+        if self.angle_kind == "cosine":
+            np.subtract(q, p1, out=p1)
+            p1 *= p0
+            g = np.cos(p1, out=p1)
+            np.maximum(g, 0, out=g)
+        else:  # gaussian: p = (q_opt, width)
+            np.subtract(q, p0, out=p0)
+            p0 /= p1
+            p0 *= p0
+            np.negative(p0, out=p0)
+            g = np.exp(p0, out=p0)
+        g *= pick(self.tau_iso_Nm)
+        return g
+
     def torque(self, actuator, q_rad, omega_rad_s):
         """Maximal concentric torque [N m] (>= 0) of ``actuator`` at angle q and speed omega >= 0."""
         act = np.asarray(actuator)
