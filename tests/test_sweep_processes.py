@@ -121,6 +121,7 @@ def test_a_bad_scheduler_is_one_line_exit_2(tmp_path):
     assert run.returncode == 2, run.stderr
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "--scheduler tcp://127.0.0.1:9: cannot connect" in lines[0]
+    assert not (tmp_path / "o").exists()   # nothing written, not even an empty folder
 
 
 @pytest.mark.slow

@@ -176,11 +176,16 @@ def make_executor(jobs: int, scheduler: str | None):
     return LocalExecutor(jobs)
 
 
+def close(executor) -> None:
+    """Release what an executor holds (a Dask client; nothing for local processes)."""
+    if hasattr(executor, "close"):
+        executor.close()
+
+
 def run_all(executor, task: Callable, payloads: Iterable, on_error: Callable | None = None
             ) -> Iterator:
     """``executor.run`` over a list of payloads (closing a Dask client afterwards)."""
     try:
         yield from executor.run(task, list(payloads), on_error)
     finally:
-        if hasattr(executor, "close"):
-            executor.close()
+        close(executor)

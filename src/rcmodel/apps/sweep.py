@@ -311,8 +311,13 @@ def run(files: list[str], out_dir: str | Path, *, jobs: int = 1, params: str | N
     if parsed:  # a value outside a field's range is a bad argument, whatever the athlete
         grid_points(Setup.from_yaml(), parsed)
     tpl = None if parsed else _check_template(template)
-    out = check_out_dir(out_dir)
+    # the executor first: an unreachable scheduler then leaves no --out folder behind
     executor = executors.make_executor(jobs, scheduler)
+    try:
+        out = check_out_dir(out_dir)
+    except InputError:
+        executors.close(executor)
+        raise
     all_jobs = prepare_jobs(list(files), p)
     if parsed:
         return _run_grid(all_jobs, out, parsed, p, executor=executor, quick=quick,
