@@ -5,9 +5,10 @@ copying the inputs; chunks keep the temporaries small enough to stay in cache.
 
 Each block allocates and frees tens of MB of temporaries. glibc's default allocator hands freed
 memory back to the kernel as soon as the free top of a heap exceeds twice its (adaptive) mmap
-threshold, so the next block takes every page again as a fresh, zeroed page fault: about a quarter
-of the 2 mm map's time (61,000 faults). :func:`keep_freed_memory` (called by :func:`map_chunks`,
-once per process) keeps up to 256 MiB of freed memory for reuse instead (benchmarks/bench_longdist.py).
+threshold, so the next block takes every page again as a fresh, zeroed page fault (61,000 for
+the 2 mm map; the solver's terms of one block took about twice as long with them as without, timed
+alone). :func:`keep_freed_memory` (called by :func:`map_chunks`, once per process) keeps up to
+256 MiB of freed memory for reuse instead: 23,000 faults for the map (benchmarks/bench_longdist.py).
 """
 
 from __future__ import annotations

@@ -226,12 +226,11 @@ def rows_from_kinematics(kin, model, params, *, wheel_radius_m) -> Rows:
         flex, ext = 2 * j + strength.FLEXION, 2 * j + strength.EXTENSION
         amp = model.angle_torque_by_sign(flex, ext, q, sign)
         amp *= s
-        # B = b s_v, C = c s_v with s_v = |dq/d alpha| per_v = s per_v / Delta alpha; the
-        # coefficient of the actuator in use is (x_f + x_e) / 2 - sign (x_f - x_e) / 2
+        # B = b s_v, C = c s_v with s_v = |dq/d alpha| per_v = s per_v / Delta alpha, (b, c)
+        # those of the actuator in use
         for name, coef in (("b", model.vf_b), ("c", model.vf_c)):
-            cf, ce = coef[flex] * per_v, coef[ext] * per_v
-            out = s * dt.type((cf + ce) / 2)
-            out -= step * dt.type((cf - ce) / 2)
+            out = strength.by_sign(sign, coef[flex] * per_v, coef[ext] * per_v, dt)
+            out *= s
             parts[name].append(out)
         k = parts["b"][-1] - parts["c"][-1]
         k *= amp

@@ -107,6 +107,21 @@ def rational_velocity_factor(omega_rad_s, b, c):
     return np.maximum(0.0, (1 + b * w) / (1 + c * w))
 
 
+def by_sign(sign, flexion_value, extension_value, dtype):
+    """``flexion_value`` where ``sign`` = -1, ``extension_value`` where ``sign`` = +1 (their mean
+    where it is 0), as a new array of ``dtype``:
+
+    .. math:: x = \\frac{x_f + x_e}{2} - \\mathrm{sign}\\,\\frac{x_f - x_e}{2}
+
+    Two arithmetic passes instead of ``np.where`` (about ten times one pass on float32 maps).
+    """
+    vf, ve = float(flexion_value), float(extension_value)
+    dt = np.dtype(dtype)
+    out = np.multiply(sign, dt.type(-(vf - ve) / 2), dtype=dt)
+    out += dt.type((vf + ve) / 2)
+    return out
+
+
 def omega_max(b, c):
     """Velocity where f reaches zero, -1/b [rad/s] (inf when b >= 0)."""
     b = np.asarray(b, float)
@@ -154,33 +169,27 @@ class TorqueModel:
             g = np.exp(-(((q - p[..., 0]) / p[..., 1]) ** 2))
         return tau * g
 
-    def angle_torque_by_sign(self, flexion, extension, q_rad, sign):
+    def angle_torque_by_sign(self, flexion: int, extension: int, q_rad, sign):
         """T_iso g(q) [N m] of actuator ``flexion`` where ``sign`` < 0 and of ``extension`` where
         ``sign`` > 0 (``sign`` in {-1, 0, 1}, an array like ``q_rad``; where it is 0 the value is
-        that of neither, and callers weight it by 0). ``flexion``, ``extension``: actuator
-        indices, scalars or arrays that broadcast against ``q_rad`` (one per joint).
+        that of neither, and callers weight it by 0).
 
         Equal to :meth:`angle_torque` to rounding, with one evaluation of g instead of two: each
-        parameter p is taken as (p_f + p_e) / 2 - sign (p_f - p_e) / 2, arithmetic in q's
-        precision instead of a select.
+        parameter is taken by :func:`by_sign`, arithmetic in q's precision instead of a select.
         """
-        q = np.asarray(q_rad)
-        dt = q.dtype
+        dt = np.asarray(q_rad).dtype
 
         def pick(values):
-            vf, ve = np.asarray(values, float)[flexion], np.asarray(values, float)[extension]
-            out = sign * (-(vf - ve) / 2).astype(dt)
-            out += ((vf + ve) / 2).astype(dt)
-            return out
+            return by_sign(sign, values[flexion], values[extension], dt)
 
         p0, p1 = pick(self.angle_params[:, 0]), pick(self.angle_params[:, 1])
         if self.angle_kind == "cosine":
-            np.subtract(q, p1, out=p1)
+            np.subtract(q_rad, p1, out=p1)
             p1 *= p0
             g = np.cos(p1, out=p1)
             np.maximum(g, 0, out=g)
         else:  # gaussian: p = (q_opt, width)
-            np.subtract(q, p0, out=p0)
+            np.subtract(q_rad, p0, out=p0)
             p0 /= p1
             p0 *= p0
             np.negative(p0, out=p0)
