@@ -4,18 +4,29 @@ Starting a kernel and importing the package, NumPy, SciPy, pandas and Plotly int
 seconds per report. A sweep process therefore keeps one kernel (:func:`warm`): before each report
 it clears the kernel's namespace (``%reset -f``; imported modules stay loaded) and sends it the
 report's imports *without waiting*, so that the kernel gets ready while the caller computes the
-model; :func:`run` then executes the notebook in it with nbclient. A failed or timed-out report
-shuts the kernel down (the next report starts a fresh one), so that no broken state is reused.
+model; :func:`run` then waits for the warm-up to finish and executes the notebook in it with
+nbclient. A failed or timed-out report shuts the kernel down (the next report starts a fresh
+one), so that no broken state is reused.
 Execution counts are the notebook's own (nbclient counts per notebook), so a reused kernel gives
 the same bytes as a fresh one.
 
 The kernel dies with its process: jupyter_client gives it the parent's pid and ipykernel exits
 when that process is gone; :func:`shutdown` stops it at the end of a sweep.
+
+The kernel talks over Unix sockets in a private temporary folder (ZeroMQ's ``ipc`` transport),
+not TCP ports: jupyter_client picks free ports, releases them and lets the kernel bind them, so two
+sweep workers starting kernels at the same moment can pick the same port and one kernel dies with
+"Address already in use" (papermill#511; seen here as a failed report in ``make book``). Where
+Unix sockets are not available (or the folder's path is too long for one), TCP is used.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 import threading
+import time
 from pathlib import Path
 
 #: Kernel used for every report (the template's kernelspec is ignored: papermill #638).
@@ -30,17 +41,41 @@ WARM_UP = ("get_ipython().run_line_magic('reset', '-f')\n"
            "rcmodel.report.notebook, rcmodel.studies.athlete, rcmodel.figures.pushcycle, "
            "plotly.offline")
 
-_state: dict = {}  # "km": the kernel manager, "cwd": its folder, "kc": the warm-up client
+#: How long a report kernel may take to start and import the report's modules [s].
+STARTUP_TIMEOUT_S = 120.0
+#: Longest socket path of the ``ipc`` transport (sockaddr_un holds 108 bytes on Linux, 104 on
+#: macOS; jupyter_client appends "-<port number>").
+IPC_PATH_MAX = 90
+
+_state: dict = {}  # "km": the kernel manager, "cwd": its folder, "kc": the warm-up client,
+#                    "sockets": the private folder of its ipc sockets
 
 
 def shutdown() -> None:
     """Stop this process's report kernel, if any."""
     kc, km = _state.pop("kc", None), _state.pop("km", None)
     _state.pop("cwd", None)
+    _state.pop("warm", None)
     if kc is not None:
         kc.stop_channels()
     if km is not None and km.has_kernel:
         km.shutdown_kernel(now=True)
+    sockets = _state.pop("sockets", None)
+    if sockets is not None:
+        shutil.rmtree(sockets, ignore_errors=True)
+
+
+def _transport() -> dict:
+    """KernelManager arguments: ipc sockets in a new private folder where possible, else TCP."""
+    if os.name != "posix":
+        return {}
+    folder = tempfile.mkdtemp(prefix="rcmodel-kernel-")
+    ip = os.path.join(folder, "k")
+    if len(ip) + 6 > IPC_PATH_MAX:
+        os.rmdir(folder)
+        return {}
+    _state["sockets"] = folder
+    return {"transport": "ipc", "ip": ip}
 
 
 def _manager(cwd: Path):
@@ -51,7 +86,7 @@ def _manager(cwd: Path):
     if km is None:
         from jupyter_client.manager import KernelManager
 
-        km = KernelManager(kernel_name=KERNEL_NAME)
+        km = KernelManager(kernel_name=KERNEL_NAME, **_transport())
         km.start_kernel(cwd=str(cwd), extra_arguments=KERNEL_ARGUMENTS)
         _state.update(km=km, cwd=cwd)
     return km
@@ -63,8 +98,31 @@ def warm(cwd: Path) -> None:
     if _state.get("kc") is None:
         _state["kc"] = km.client()
         _state["kc"].start_channels()
-    _state["kc"].execute(WARM_UP, silent=True, store_history=False)
-    _state["warm"] = True
+    _state["warm"] = _state["kc"].execute(WARM_UP, silent=True, store_history=False)
+
+
+def _await_warm_up(msg_id: str, timeout_s: float) -> None:
+    """Wait for the reply to the warm-up request ``msg_id`` (the kernel is then idle).
+
+    nbclient's own client, connected while the kernel is still busy with the warm-up, sometimes
+    never gets its kernel_info reply (about one start in three, "Kernel didn't respond in 120
+    seconds", when a report follows its warm-up at once); connected to an idle kernel it always
+    does.
+    """
+    from queue import Empty
+
+    kc = _state["kc"]
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            msg = kc.get_shell_msg(timeout=1)
+        except Empty:
+            if not _state["km"].is_alive():
+                raise RuntimeError("the report kernel died during its warm-up") from None
+            continue
+        if msg["parent_header"].get("msg_id") == msg_id:
+            return
+    raise TimeoutError(f"the report kernel's warm-up took over {timeout_s:.0f} s")
 
 
 def run(nb, *, cwd: Path, timeout_s: float):
@@ -75,10 +133,16 @@ def run(nb, *, cwd: Path, timeout_s: float):
     """
     from nbclient import NotebookClient
 
-    if not _state.pop("warm", False) or _state.get("cwd") != Path(cwd):
+    if not _state.get("warm") or _state.get("cwd") != Path(cwd):
         warm(cwd)
+    try:
+        _await_warm_up(_state.pop("warm"), STARTUP_TIMEOUT_S)
+    except BaseException:
+        shutdown()
+        raise
     client = NotebookClient(nb, km=_state["km"], timeout=timeout_s, kernel_name=KERNEL_NAME,
-                            allow_errors=False, record_timing=False, startup_timeout=120)
+                            allow_errors=False, record_timing=False,
+                            startup_timeout=STARTUP_TIMEOUT_S)
     failure: list[BaseException] = []
 
     def work():

@@ -1,0 +1,36 @@
+"""The sweep's report kernel: private Unix sockets, not TCP ports (papermill#511), and a report
+right after its warm-up (nbclient connects only once the kernel is idle)."""
+
+import os
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from rcmodel.report import kernel
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(os.name != "posix", reason="Unix sockets")
+def test_report_kernel_uses_ipc_sockets_in_a_private_folder_removed_at_shutdown(tmp_path):
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("import os; print(6 * 7)")])
+    try:
+        kernel.warm(tmp_path)
+        km = kernel._state["km"]
+        folder = Path(kernel._state["sockets"])
+        assert km.transport == "ipc" and km.ip == str(folder / "k")
+        assert folder.is_dir() and folder != tmp_path and (os.stat(folder).st_mode & 0o077) == 0
+        out = kernel.run(nb, cwd=tmp_path, timeout_s=120)
+        assert out.cells[0].outputs[0]["text"] == "42\n"
+        assert any(p.is_socket() for p in folder.iterdir())   # the kernel's sockets live there
+        assert not list(tmp_path.iterdir())                    # nothing in the report's folder
+    finally:
+        kernel.shutdown()
+    assert not folder.exists() and "sockets" not in kernel._state
+
+
+def test_a_socket_path_too_long_falls_back_to_tcp(tmp_path, monkeypatch):
+    monkeypatch.setattr(kernel.tempfile, "tempdir", str(tmp_path / ("x" * 100)))
+    (tmp_path / ("x" * 100)).mkdir()
+    assert kernel._transport() == {}
+    assert not list((tmp_path / ("x" * 100)).iterdir())   # its folder is not left behind
