@@ -1,5 +1,6 @@
-"""The sweep's report kernel: private Unix sockets, not TCP ports (papermill#511), and a report
-right after its warm-up (nbclient connects only once the kernel is idle)."""
+"""The sweep's report kernel: private Unix sockets, not TCP ports (papermill#511); the warm-up
+client and nbclient's are two peers to it (own sessions), so reports run right after their
+warm-up and in a reused kernel."""
 
 import os
 from pathlib import Path
@@ -13,15 +14,21 @@ from rcmodel.report import kernel
 @pytest.mark.slow
 @pytest.mark.skipif(os.name != "posix", reason="Unix sockets")
 def test_report_kernel_uses_ipc_sockets_in_a_private_folder_removed_at_shutdown(tmp_path):
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("import os; print(6 * 7)")])
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("print(6 * 7)")])
     try:
         kernel.warm(tmp_path)
         km = kernel._state["km"]
         folder = Path(kernel._state["sockets"])
         assert km.transport == "ipc" and km.ip == str(folder / "k")
         assert folder.is_dir() and folder != tmp_path and (os.stat(folder).st_mode & 0o077) == 0
-        out = kernel.run(nb, cwd=tmp_path, timeout_s=120)
+        out = kernel.run(nb, cwd=tmp_path, timeout_s=120)   # at once after the warm-up
         assert out.cells[0].outputs[0]["text"] == "42\n"
+        assert kernel._state["kc"].session.session != km.session.session
+        for _ in range(2):   # the same kernel again, as a sweep's next report
+            kernel.warm(tmp_path)
+            assert kernel._state["km"] is km
+            again = kernel.run(nbformat.from_dict(nb), cwd=tmp_path, timeout_s=120)
+            assert again.cells[0].outputs[0]["text"] == "42\n"
         assert any(p.is_socket() for p in folder.iterdir())   # the kernel's sockets live there
         assert not list(tmp_path.iterdir())                    # nothing in the report's folder
     finally:

@@ -4,9 +4,8 @@ Starting a kernel and importing the package, NumPy, SciPy, pandas and Plotly int
 seconds per report. A sweep process therefore keeps one kernel (:func:`warm`): before each report
 it clears the kernel's namespace (``%reset -f``; imported modules stay loaded) and sends it the
 report's imports *without waiting*, so that the kernel gets ready while the caller computes the
-model; :func:`run` then waits for the warm-up to finish and executes the notebook in it with
-nbclient. A failed or timed-out report shuts the kernel down (the next report starts a fresh
-one), so that no broken state is reused.
+model; :func:`run` then executes the notebook in it with nbclient. A failed or timed-out report
+shuts the kernel down (the next report starts a fresh one), so that no broken state is reused.
 Execution counts are the notebook's own (nbclient counts per notebook), so a reused kernel gives
 the same bytes as a fresh one.
 
@@ -26,7 +25,6 @@ import os
 import shutil
 import tempfile
 import threading
-import time
 from pathlib import Path
 
 #: Kernel used for every report (the template's kernelspec is ignored: papermill #638).
@@ -96,33 +94,18 @@ def warm(cwd: Path) -> None:
     """Start (or reuse) the kernel in ``cwd``, clear it and send it the imports; do not wait."""
     km = _manager(Path(cwd))
     if _state.get("kc") is None:
-        _state["kc"] = km.client()
+        # its own session: km.client() would share the manager's, whose id is also the shell
+        # socket's ZeroMQ identity, so nbclient's client (which has it too) and this one would
+        # be one peer to the kernel, and the kernel's replies to either could reach the other
+        # (a report right after its warm-up: "Kernel didn't respond in 120 seconds", one time in
+        # three; a reused kernel: the warm-up's replies lost)
+        from jupyter_client.session import Session
+
+        own = Session(key=km.session.key, signature_scheme=km.session.signature_scheme)
+        _state["kc"] = km.client(session=own)
         _state["kc"].start_channels()
-    _state["warm"] = _state["kc"].execute(WARM_UP, silent=True, store_history=False)
-
-
-def _await_warm_up(msg_id: str, timeout_s: float) -> None:
-    """Wait for the reply to the warm-up request ``msg_id`` (the kernel is then idle).
-
-    nbclient's own client, connected while the kernel is still busy with the warm-up, sometimes
-    never gets its kernel_info reply (about one start in three, "Kernel didn't respond in 120
-    seconds", when a report follows its warm-up at once); connected to an idle kernel it always
-    does.
-    """
-    from queue import Empty
-
-    kc = _state["kc"]
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        try:
-            msg = kc.get_shell_msg(timeout=1)
-        except Empty:
-            if not _state["km"].is_alive():
-                raise RuntimeError("the report kernel died during its warm-up") from None
-            continue
-        if msg["parent_header"].get("msg_id") == msg_id:
-            return
-    raise TimeoutError(f"the report kernel's warm-up took over {timeout_s:.0f} s")
+    _state["kc"].execute(WARM_UP, silent=True, store_history=False)
+    _state["warm"] = True
 
 
 def run(nb, *, cwd: Path, timeout_s: float):
@@ -133,13 +116,8 @@ def run(nb, *, cwd: Path, timeout_s: float):
     """
     from nbclient import NotebookClient
 
-    if not _state.get("warm") or _state.get("cwd") != Path(cwd):
+    if not _state.pop("warm", False) or _state.get("cwd") != Path(cwd):
         warm(cwd)
-    try:
-        _await_warm_up(_state.pop("warm"), STARTUP_TIMEOUT_S)
-    except BaseException:
-        shutdown()
-        raise
     client = NotebookClient(nb, km=_state["km"], timeout=timeout_s, kernel_name=KERNEL_NAME,
                             allow_errors=False, record_timing=False,
                             startup_timeout=STARTUP_TIMEOUT_S)
