@@ -1,7 +1,7 @@
 """Benchmark: the long-distance v_max map over the paper's 2 mm grid.
 
 Map: X -100..200 mm, Y 200..500 mm at 2 mm (22,801 shoulder positions x 360 alpha), solved exactly
-(`rcmodel.model.longdist.max_speed`: lean float32 terms of `rcmodel.model.speedroot`, threads).
+(`rcmodel.model.paper.longdist.max_speed`: lean float32 terms of `rcmodel.model.paper.speedroot`, threads).
 References, in the same process:
 
 * a paper-style scalar loop (pure Python: for each position raise v by 0.01 m/s while
@@ -38,7 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from rcmodel.inputs.config import load
-from rcmodel.model import longdist, resistance, strength
+from rcmodel.model.body import resistance, strength
+from rcmodel.model.paper import longdist
 from rcmodel.model.search import grid_mm
 
 
@@ -93,7 +94,7 @@ def scalar_v_max(setup, x_m, y_m, step_m_s=0.01):
 
 def bisection_map(setup, params, x_m, y_m, halvings=40):
     """Reference: bisection of W(v) - E_n(v) on [0, 15] m/s for all positions at once."""
-    from rcmodel.model import cycle
+    from rcmodel.model.paper import cycle
 
     e0, e2 = resistance.energy_needed_coefficients(setup)
     out = np.empty(x_m.size)

@@ -3,16 +3,16 @@
 Targets (issue 13, "Fast enough to slide"), on this 2-core machine, each beside a plain reference
 timed in the same run:
 
-* one cruising cycle (:func:`rcmodel.model.pushcruise.cruise` at the paper's optimal shoulder
+* one cruising cycle (:func:`rcmodel.model.push.cruise.cruise` at the paper's optimal shoulder
   (80, 332) mm) <= 50 ms; reference: the same periodic cycle (the model's catch and release)
   found by secant iteration on the catch speed, each push integrated with ``solve_ivp`` (RK45,
   rtol 1e-8) from the kinematics at every requested alpha, each recovery with ``solve_ivp``;
 * a 10 mm shoulder map over the long-distance search box (-100..200, 200..500 mm, 961 positions,
-  :func:`rcmodel.model.pushseat.cruise_map`) <= 10 s; reference: :func:`cruise` called position
+  :func:`rcmodel.model.push.seat.cruise_map`) <= 10 s; reference: :func:`cruise` called position
   by position, timed on a sample and scaled;
-* one 100 m race from rest (:func:`rcmodel.model.pushsprint.simulate` at the pelvis (100, 50) mm)
+* one 100 m race from rest (:func:`rcmodel.model.push.sprint.simulate` at the pelvis (100, 50) mm)
   <= 200 ms; reference: the same race re-integrated push by push with ``solve_ivp``
-  (:func:`rcmodel.model.pushsprint.reference_race`, given the model's decisions).
+  (:func:`rcmodel.model.push.sprint.reference_race`, given the model's decisions).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
@@ -26,7 +26,9 @@ import time
 import numpy as np
 
 from rcmodel.inputs.config import load
-from rcmodel.model import pushcruise, pushcycle, pushseat, pushsprint
+from rcmodel.model.push import cruise, stroke
+from rcmodel.model.push import seat as push_seat
+from rcmodel.model.push import sprint as push_sprint
 from rcmodel.model.search import grid_mm
 
 TARGETS_S = {"cycle": 0.050, "map": 10.0, "race": 0.200}
@@ -53,21 +55,21 @@ def reference_cycle(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, t
     """Periodic cycle by secant on the catch speed; pushes and recoveries with solve_ivp."""
     from scipy.integrate import solve_ivp
 
-    c = pushcycle.constants(setup, params)
-    model = pushcycle._torque_model(setup, params)
+    c = stroke.constants(setup, params)
+    model = stroke.arm_torque_model(setup, params)
     beta = np.deg2rad(setup.seat.torso_deg)
     rw, m = c.wheel_radius_m, c.mass_kg
     a0, arc = np.deg2rad(catch_alpha_deg), np.deg2rad(arc_deg)
-    t = pushcycle.terms(setup, params, x_m, y_m)
+    t = stroke.terms(setup, params, x_m, y_m)
     rel = int(round(arc_deg))
     ci = int(np.argmin(np.abs(t.alpha_deg[0, ::2] - catch_alpha_deg)))
-    t_rec = float(pushcycle.recovery_time_s(t.q[0, 2 * (ci + rel)], t.q[0, 2 * ci], c))
+    t_rec = float(stroke.recovery_time_s(t.q[0, 2 * (ci + rel)], t.q[0, 2 * ci], c))
 
     def resist(v):
         return c.f0_N + c.f2_N_s2_m2 * v * v
 
     def rhs(_t, y):
-        f = pushsprint.force_at(setup, params, (x_m, y_m), beta, a0 - y[0], y[1], model)
+        f = push_sprint.force_at(setup, params, (x_m, y_m), beta, a0 - y[0], y[1], model)
         return [y[1] / rw, (c.arms * f * c.rim_radius_m / rw - resist(y[1])) / m]
 
     def released(_t, y):
@@ -95,8 +97,8 @@ def main() -> int:
     ok = True
     # --- one cruising cycle ---------------------------------------------------------------
     x, y = 0.080, 0.332
-    pushcruise.cruise(setup, params, x, y)                        # warm-up
-    t_cyc, cr = best_of(lambda: pushcruise.cruise(setup, params, x, y), 5, "cycle")
+    cruise.cruise(setup, params, x, y)                        # warm-up
+    t_cyc, cr = best_of(lambda: cruise.cruise(setup, params, x, y), 5, "cycle")
     r = cr.at()
     t0 = time.perf_counter()
     v_ref, _ = reference_cycle(setup, params, x, y, r["catch_deg"], r["contact_arc_deg"],
@@ -110,11 +112,11 @@ def main() -> int:
     # --- 10 mm shoulder map ---------------------------------------------------------------
     xs, ys = grid_mm(-100, 200, 10), grid_mm(200, 500, 10)
     yy, xx = np.meshgrid(ys, xs, indexing="ij")
-    t_map, mp = best_of(lambda: pushseat.cruise_map(setup, params, xs, ys), 1, "map")
+    t_map, mp = best_of(lambda: push_seat.cruise_map(setup, params, xs, ys), 1, "map")
     rng = np.random.default_rng(0)
     sample = rng.choice(xx.size, 4, replace=False)
     t0 = time.perf_counter()
-    one = [pushcruise.cruise(setup, params, xx.flat[i] / 1000, yy.flat[i] / 1000).at()["v_mean_m_s"]
+    one = [cruise.cruise(setup, params, xx.flat[i] / 1000, yy.flat[i] / 1000).at()["v_mean_m_s"]
            for i in sample]
     t_loop = (time.perf_counter() - t0) / sample.size * xx.size
     diff = float(np.max(np.abs(np.array(one) - mp.v_mean_m_s.flat[sample])))
@@ -123,10 +125,10 @@ def main() -> int:
           f"{sample.size}), ratio {t_loop / t_map:.1f}x; max difference {diff:.1e} m/s")
     ok &= t_map <= TARGETS_S["map"] and diff < 1e-6
     # --- one 100 m race -------------------------------------------------------------------
-    pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0)      # warm-up
-    t_race, race = best_of(lambda: pushsprint.simulate(setup, params, 0.100, 0.050), 3, "race")
+    push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0)      # warm-up
+    t_race, race = best_of(lambda: push_sprint.simulate(setup, params, 0.100, 0.050), 3, "race")
     t0 = time.perf_counter()
-    ref = pushsprint.reference_race(setup, params, 0.100, 0.050, pushes=race.pushes)
+    ref = push_sprint.reference_race(setup, params, 0.100, 0.050, pushes=race.pushes)
     t_rref = time.perf_counter() - t0
     t_m, t_r = race.summary["t_100m_s"], ref["t_100m_s"]
     print(f"100 m race ({race.summary['cycles']} pushes): {t_race * 1e3:.0f} ms (target "

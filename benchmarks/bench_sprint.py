@@ -2,7 +2,8 @@
 
 Grid: X_pelvis 100..390 mm, Y_pelvis 50..340 mm at 10 mm (900 positions, from the paper's first
 position (100, 50) mm), cycle torso rule (26 torso angles of 1 deg), static start, 46 cycles each,
-with `rcmodel.model.sprint.simulate_many` (terms once per (pelvis, beta), float32, exact branch and bound
+with `rcmodel.model.paper.sprint.simulate_many`
+(terms once per (pelvis, beta), float32, exact branch and bound
 over beta, threads over blocks). Reference, in the same process: the simple per-position loop
 (float64 terms for the 26 angles, then every cycle W(v) at all 26 angles and the best taken),
 timed on a sample of positions and scaled to the grid.
@@ -29,7 +30,8 @@ import time
 import numpy as np
 
 from rcmodel.inputs.config import load
-from rcmodel.model import cycle, kinematics, resistance, sprint
+from rcmodel.model.body import kinematics, resistance
+from rcmodel.model.paper import cycle, sprint
 from rcmodel.model.search import grid_mm
 
 TARGET_S = 2.0

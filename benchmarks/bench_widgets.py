@@ -20,7 +20,7 @@ import sys
 import time
 
 from rcmodel.apps import widgets
-from rcmodel.model import cycle, longdist
+from rcmodel.model.paper import cycle, longdist
 
 TARGET_MS = 100.0
 

@@ -108,7 +108,7 @@ def chromium():
 def expected_readout(arm_length_mm: float) -> str:
     """The live app's readout text for the paper's athlete with another arm length (the model)."""
     from rcmodel.inputs import config
-    from rcmodel.model import longdist
+    from rcmodel.model.paper import longdist
 
     setup, params = config.load()
     s = setup.replace(**{"athlete.arm_length_mm": arm_length_mm})

@@ -25,7 +25,7 @@ import pytest
 
 from rcmodel import paper
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import cycle, longdist, sprint
+from rcmodel.model.paper import cycle, longdist, sprint
 
 REFERENCE = Path(__file__).resolve().parent / "data" / "anchors_literature.json"
 X_MM, Y_MM = paper.LONG_FINE_SHOULDER_MM

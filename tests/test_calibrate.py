@@ -7,7 +7,7 @@ import yaml
 
 from rcmodel.apps import cli
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import longdist
+from rcmodel.model.paper import longdist
 from rcmodel.studies import calibrate
 
 # Paper sec. 3 (Loiseau et al. 2022) and the tolerances: 2 % on 8.88 m/s and 21.21 s,
@@ -92,7 +92,7 @@ def test_calibrated_v_max_at_the_paper_optimum(calibrated):
 
 
 def test_calibrated_sprint_at_the_paper_first_pelvis(calibrated):
-    from rcmodel.model import sprint
+    from rcmodel.model.paper import sprint
 
     setup, p = calibrated
     t = sprint.simulate(setup, p, 0.100, 0.050).summary["t_100m_s"]
@@ -101,7 +101,7 @@ def test_calibrated_sprint_at_the_paper_first_pelvis(calibrated):
 
 @pytest.mark.slow
 def test_calibrated_sprint_at_its_own_optimum(calibrated):
-    from rcmodel.model import sprint
+    from rcmodel.model.paper import sprint
 
     setup, p = calibrated
     t = sprint.optimise(setup, p).refined["t_100m_s"]

@@ -10,8 +10,9 @@ import pytest
 from rcmodel import paper as the_paper
 from rcmodel.apps import cli
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import cycle, kinematics, longdist, strength
-from rcmodel.model.resistance import energy_needed
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.resistance import energy_needed
+from rcmodel.model.paper import cycle, longdist
 from rcmodel.studies import combined, variants
 
 # --------------------------------------------------------------------------------------------

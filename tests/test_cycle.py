@@ -9,8 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rcmodel.apps import cli
-from rcmodel.model import cycle, kinematics
-from rcmodel.model.kinematics import STEP_RAD
+from rcmodel.model.body import kinematics
+from rcmodel.model.body.kinematics import STEP_RAD
+from rcmodel.model.paper import cycle
 
 
 def _jacobian(beta, delta, theta, la, lf):

@@ -5,8 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from rcmodel.model import cycle, handforce, kinematics, pushcycle
-from rcmodel.model.kinematics import STEP_RAD
+from rcmodel.model.body import handforce, kinematics
+from rcmodel.model.body.kinematics import STEP_RAD
+from rcmodel.model.paper import cycle
+from rcmodel.model.push import stroke
 
 
 def test_virtual_work_tangential_force_times_rim_travel(paper):
@@ -37,8 +39,8 @@ def test_free_contact_gives_the_paper_step_energy(paper, v):
     """Without a contact rule the best pair is the paper model's concentric step energy."""
     setup, params = paper
     p = params.replace(hand_contact="free")
-    t = pushcycle.terms(setup, p, 0.08, 0.332)
-    f = pushcycle.force(t, np.array([[v]])).f_t_N[0, ::2][: t.n_nodes[0]]
+    t = stroke.terms(setup, p, 0.08, 0.332)
+    f = stroke.force(t, np.array([[v]])).f_t_N[0, ::2][: t.n_nodes[0]]
     paper_step = cycle.evaluate(setup, params, 0.08, 0.332, v).step_energy_J
     alpha = np.rint(t.alpha_deg[0, ::2][: t.n_nodes[0]]).astype(int)
     np.testing.assert_allclose(f * setup.chair.rim_radius_m * STEP_RAD, paper_step[alpha],
@@ -96,18 +98,18 @@ def test_push_sign_rule_bounds():
 @pytest.mark.parametrize("rule", ["grip", "press", "free"])
 def test_model_force_equals_bounds_and_best_pair_from_the_torque_model(paper, rule, sign_rule,
                                                                         hold_deg_s):
-    """pushcycle.force (speed-independent parts computed once per terms) against the plain
+    """stroke.force (speed-independent parts computed once per terms) against the plain
     route at every point: each actuator's torque from the torque model at the joint speed the
     rim imposes, torque_bounds, best_torques. hold_deg_s: the held velocity factor (the
     non-separable branch)."""
     setup, params = paper
     p = params.replace(hand_contact=rule, sign_rule=sign_rule, velocity_hold_deg_s=hold_deg_s)
-    t = pushcycle.terms(setup, p, np.array([0.08, -0.05]), np.array([0.332, 0.45]))
+    t = stroke.terms(setup, p, np.array([0.08, -0.05]), np.array([0.332, 0.45]))
     model = t.model
     assert model.separable == (hold_deg_s is None)
     ratio = setup.chair.rim_radius_m / setup.chair.wheel_radius_m
     for v in (0.0, 3.0, 9.0):
-        got = pushcycle.force(t, np.full((2, 1), v))
+        got = stroke.force(t, np.full((2, 1), v))
         qdot = t.a * v * ratio
         act = np.arange(4).reshape(2, 2)
         iso = model.torque(act, t.q[..., None], 0.0)
@@ -119,5 +121,5 @@ def test_model_force_equals_bounds_and_best_pair_from_the_torque_model(paper, ru
         for f in ("f_t_N", "f_n_N", "f_abs_N"):
             np.testing.assert_allclose(getattr(got, f), getattr(ref, f), rtol=0,
                                        atol=1e-9 * scale, err_msg=f"{f} at v = {v}")
-        np.testing.assert_allclose(pushcycle.tangential_force(t, np.full((2, 1), v)), ref.f_t_N,
+        np.testing.assert_allclose(stroke.tangential_force(t, np.full((2, 1), v)), ref.f_t_N,
                                    rtol=0, atol=1e-9 * scale)

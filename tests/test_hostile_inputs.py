@@ -21,7 +21,8 @@ from rcmodel.apps import cli
 from rcmodel.errors import InputError
 from rcmodel.inputs import safeyaml
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import search, strength
+from rcmodel.model import search
+from rcmodel.model.body import strength
 
 CYCLE = ["cycle", "--shoulder-mm", "80", "332", "--speed-m-s", "5", "--json"]
 MAX_LINE = 400

@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rcmodel.apps import cli
-from rcmodel.model import kinematics
-from rcmodel.model.kinematics import arm, forward
+from rcmodel.model.body import kinematics
+from rcmodel.model.body.kinematics import arm, forward
 
 LA, LF, R = 0.250, 0.300, 0.175  # paper sec. 2.3
 BETA = math.radians(20.0)

@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from rcmodel.apps import cli
-from rcmodel.model import cycle, longdist, resistance, search
+from rcmodel.model import search
+from rcmodel.model.body import resistance
+from rcmodel.model.paper import cycle, longdist
 
 
 def test_exact_agrees_with_incremental_within_its_step(paper):

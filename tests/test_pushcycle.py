@@ -8,15 +8,18 @@ from scipy.integrate import solve_ivp
 
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
-from rcmodel.model import handforce, kinematics, longdist, pushcruise, pushcycle, pushseat
+from rcmodel.model.body import handforce, kinematics
+from rcmodel.model.paper import longdist
+from rcmodel.model.push import cruise, stroke
+from rcmodel.model.push import seat as push_seat
 
 
 def test_steady_cycle_work_equals_resistive_energy(paper):
     """Periodic cycle: n W per push = integral of F_res dx over the cycle (from the trace, 0.5 %)."""
     setup, params = paper
-    r = pushcruise.cruise(setup, params, 0.08, 0.332, trace=True)
+    r = cruise.cruise(setup, params, 0.08, 0.332, trace=True)
     tr = r.trace
-    f0, f2 = pushcycle.resistance_coefficients(setup)
+    f0, f2 = stroke.resistance_coefficients(setup)
     v, x = tr["speed_m_s"].to_numpy(), tr["distance_m"].to_numpy()
     f = f0 + f2 * v * v
     e_res = np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x))
@@ -29,13 +32,13 @@ def test_no_resistance_recovery_keeps_the_speed_and_push_work_is_kinetic_energy(
     setup, params = paper
     still = setup.replace(**{"environment.rolling_coefficient": 0.0,
                              "environment.drag_area_m2": 0.0})
-    t = pushcycle.terms(still, params, 0.08, 0.332)
+    t = stroke.terms(still, params, 0.08, 0.332)
     assert t.c.f0_N == 0 and t.c.f2_N_s2_m2 == 0
-    tr = pushcycle.push(t, np.array([0]), np.array([100]), np.array([80]), np.array([5.0]))
+    tr = stroke.push(t, np.array([0]), np.array([100]), np.array([80]), np.array([5.0]))
     v_r = float(tr.release_speed_m_s[0])
-    work = t.c.arms * t.c.rim_radius_m * pushcycle.simpson(tr.hand.f_t_N, tr.n_steps)[0]
+    work = t.c.arms * t.c.rim_radius_m * stroke.simpson(tr.hand.f_t_N, tr.n_steps)[0]
     assert 0.5 * t.c.mass_kg * (v_r ** 2 - 25.0) == pytest.approx(work, rel=1e-8)
-    v_end, dist = pushcycle.coast(v_r, np.linspace(0, 0.5, 11), mass_kg=t.c.mass_kg, f0_N=0.0,
+    v_end, dist = stroke.coast(v_r, np.linspace(0, 0.5, 11), mass_kg=t.c.mass_kg, f0_N=0.0,
                                   f2_N_s2_m2=0.0)
     np.testing.assert_allclose(v_end, v_r, rtol=0, atol=0)
     assert dist[-1] == pytest.approx(0.5 * v_r)
@@ -46,23 +49,23 @@ def test_coast_closed_form_against_solve_ivp():
     sol = solve_ivp(lambda t, y: [-(f0 + f2 * y[0] ** 2) / m, y[0]], (0, 0.3), [8.0, 0.0],
                     rtol=1e-12, atol=1e-12, dense_output=True)
     ts = np.linspace(0, 0.3, 7)
-    v, x = pushcycle.coast(8.0, ts, mass_kg=m, f0_N=f0, f2_N_s2_m2=f2)
+    v, x = stroke.coast(8.0, ts, mass_kg=m, f0_N=f0, f2_N_s2_m2=f2)
     np.testing.assert_allclose(v, sol.sol(ts)[0], rtol=1e-9)
     np.testing.assert_allclose(x, sol.sol(ts)[1], rtol=1e-9, atol=1e-12)
-    t_back = pushcycle.coast_time(8.0, x[-1], mass_kg=m, f0_N=f0, f2_N_s2_m2=f2)
+    t_back = stroke.coast_time(8.0, x[-1], mass_kg=m, f0_N=f0, f2_N_s2_m2=f2)
     assert t_back == pytest.approx(0.3, rel=1e-9)
 
 
 def test_push_integrator_against_solve_ivp(paper):
     """Fixed-step collocation vs solve_ivp in time with the exact kinematics at every alpha."""
     setup, params = paper
-    t = pushcycle.terms(setup, params, 0.08, 0.332)
+    t = stroke.terms(setup, params, 0.08, 0.332)
     c = t.c
     catch, steps, v0 = 120, 60, 6.0
-    tr = pushcycle.push(t, np.array([0]), np.array([catch]), np.array([steps]), np.array([v0]))
+    tr = stroke.push(t, np.array([0]), np.array([catch]), np.array([steps]), np.array([v0]))
     alpha0 = np.deg2rad(t.alpha_deg[0, 2 * catch])
     beta = np.deg2rad(setup.seat.torso_deg)
-    model = pushcycle._torque_model(setup, params)
+    model = stroke.arm_torque_model(setup, params)
 
     def rhs(_, y):
         theta, v = y
@@ -98,19 +101,19 @@ def test_paper_limit_gives_the_paper_v_max(paper, xy):
     p = params.replace(cycle_arms=1, hand_contact="free", contact_rule="window",
                        recovery_rule="revolution")
     ref = float(longdist.max_speed(setup, params, *xy).v_max_m_s)
-    nodes = pushcruise.cruise(setup, p, *xy, hold_speed=True, quadrature="nodes")
+    nodes = cruise.cruise(setup, p, *xy, hold_speed=True, quadrature="nodes")
     assert float(nodes.v_mean_m_s) == pytest.approx(ref, rel=2e-6)
     # Simpson's integral over the same window differs from the 1-deg sum by a few 1e-4
-    simpson = pushcruise.cruise(setup, p, *xy, hold_speed=True)
+    simpson = cruise.cruise(setup, p, *xy, hold_speed=True)
     assert float(simpson.v_mean_m_s) == pytest.approx(ref, rel=5e-3)
     # the dynamics with a very heavy chair (speed held by inertia) tend to the same balance
-    heavy = pushcruise.cruise(setup, p.replace(wheel_inertia_kg_m2=1.0), *xy)
+    heavy = cruise.cruise(setup, p.replace(wheel_inertia_kg_m2=1.0), *xy)
     assert float(heavy.v_mean_m_s) == pytest.approx(float(simpson.v_mean_m_s), rel=2e-3)
 
 
 def test_outputs_are_physical_over_a_grid(paper):
     setup, params = paper
-    r = pushcruise.cruise(setup, params, np.array([-0.05, 0.05, 0.15]), np.array([0.25, 0.35, 0.45]))
+    r = cruise.cruise(setup, params, np.array([-0.05, 0.05, 0.15]), np.array([0.25, 0.35, 0.45]))
     ok = r.reason == ""
     assert ok.any()
     assert np.all(r.force_effectiveness[ok] <= 1) and np.all(r.force_effectiveness[ok] > 0)
@@ -123,15 +126,15 @@ def test_outputs_are_physical_over_a_grid(paper):
 
 def test_grip_never_beats_free_contact(paper):
     setup, params = paper
-    free = pushcruise.cruise(setup, params.replace(hand_contact="free"), 0.08, 0.332)
-    grip = pushcruise.cruise(setup, params, 0.08, 0.332)
+    free = cruise.cruise(setup, params.replace(hand_contact="free"), 0.08, 0.332)
+    grip = cruise.cruise(setup, params, 0.08, 0.332)
     assert float(grip.v_mean_m_s) <= float(free.v_mean_m_s) + 1e-9
 
 
 def test_forced_catch_outside_the_window_is_an_input_error(paper):
     setup, params = paper
     with pytest.raises(InputError, match="catch_deg = 10"):
-        pushcruise.cruise(setup, params, 0.08, 0.332, catch_deg=10, release_deg=100)
+        cruise.cruise(setup, params, 0.08, 0.332, catch_deg=10, release_deg=100)
 
 
 CYCLE_KEYS = {"v_mean_m_s", "push_frequency_hz", "relative_push_time", "catch_deg",
@@ -179,7 +182,7 @@ def test_cli_rejects_unknown_model():
 
 def test_unreachable_shoulder_gives_zero_and_a_reason(paper, capsys):
     setup, params = paper
-    r = pushcruise.cruise(setup, params, 1.0, 1.0)
+    r = cruise.cruise(setup, params, 1.0, 1.0)
     assert str(r.reason) == "no_reach" and float(r.v_mean_m_s) == 0.0
     assert cli.main(["long", "--model", "cycle", "--shoulder-mm", "1000", "1000", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -189,25 +192,25 @@ def test_unreachable_shoulder_gives_zero_and_a_reason(paper, capsys):
 def test_window_rule_pushes_until_the_force_stops(paper):
     setup, params = paper
     p = params.replace(contact_rule="window")
-    t = pushcycle.terms(setup, p, 0.08, 0.332)
-    v, c_i, r_i, ok = pushcycle.choose_contact(t)
-    f = pushcycle.force(t, v[:, None]).f_t_N[0, ::2]
+    t = stroke.terms(setup, p, 0.08, 0.332)
+    v, c_i, r_i, ok = stroke.choose_contact(t)
+    f = stroke.force(t, v[:, None]).f_t_N[0, ::2]
     assert ok[0] and c_i[0] == np.argmax(f > 0)
     assert (f[c_i[0]:r_i[0] + 1] > 0).all()
     assert r_i[0] == t.n_nodes[0] - 1 or f[r_i[0] + 1] == 0
 
 
 def test_seat_constraint_switch(paper):
-    from rcmodel.model import pushseat
+    from rcmodel.model.push import seat as push_seat
 
     setup, params = paper
     on = params.replace(seat_constraint="wheel_top")
-    assert pushseat.allowed(setup, params, 0.2).all()
-    assert not pushseat.allowed(setup, on, 0.2).any() and pushseat.allowed(setup, on, 0.35).all()
-    got = pushseat.cruise_positions(setup, on, np.array([0.0, 0.0]), np.array([0.3, 0.4]))
+    assert push_seat.allowed(setup, params, 0.2).all()
+    assert not push_seat.allowed(setup, on, 0.2).any() and push_seat.allowed(setup, on, 0.35).all()
+    got = push_seat.cruise_positions(setup, on, np.array([0.0, 0.0]), np.array([0.3, 0.4]))
     assert got["reason"].tolist()[0] == "seat" and got["v_mean_m_s"][0] == 0
     assert got["v_mean_m_s"][1] > 0
-    best = pushseat.optimise(setup, on, steps_mm=(50.0, 25.0), refine=False)
+    best = push_seat.optimise(setup, on, steps_mm=(50.0, 25.0), refine=False)
     assert best["shoulder_mm"][1] >= setup.chair.wheel_radius_m * 1000 - 1e-9
 
 
@@ -240,10 +243,10 @@ def test_a_map_gives_each_position_its_own_answer(paper):
     setup, params = paper
     xs = np.array([130, 140, 140, 150, 170, 170, 180, 190, -100, -100, 0, 200], float) / 1000
     ys = np.array([210, 210, 220, 220, 220, 230, 230, 230, 350, 400, 300, 500], float) / 1000
-    batch = pushseat.cruise_positions(setup, params, xs, ys)
-    assert np.ptp(pushcycle.terms(setup, params, xs, ys).n_nodes) > 100   # mixed windows
+    batch = push_seat.cruise_positions(setup, params, xs, ys)
+    assert np.ptp(stroke.terms(setup, params, xs, ys).n_nodes) > 100   # mixed windows
     for i, (x, y) in enumerate(zip(xs, ys, strict=True)):
-        alone = pushcruise.cruise(setup, params, x, y)
+        alone = cruise.cruise(setup, params, x, y)
         assert batch["v_mean_m_s"][i] == pytest.approx(float(alone.v_mean_m_s), rel=1e-9, abs=0)
         assert batch["catch_deg"][i] == float(alone.catch_deg)
         assert batch["release_deg"][i] == float(alone.release_deg)

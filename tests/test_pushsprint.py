@@ -14,14 +14,14 @@ import pytest
 
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
-from rcmodel.model import pushsprint
+from rcmodel.model.push import sprint as push_sprint
 from rcmodel.studies import cycle_validation
 
 
 @pytest.fixture(scope="module")
 def race(paper):
     setup, params = paper
-    return pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=100.0)
+    return push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=100.0)
 
 
 def test_trace_time_monotone_and_distance_is_integral_of_speed(race):
@@ -49,7 +49,7 @@ def test_at_least_20_samples_per_cycle(race):
 @pytest.mark.slow
 def test_times_at_100_200_400_and_speed_rises_from_rest(paper):
     setup, params = paper
-    r = pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=400.0)
+    r = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=400.0)
     s = r.summary
     assert 0 < s["t_100m_s"] < s["t_200m_s"] < s["t_400m_s"] == s["t_s"]
     # the mean speed of the second and third 100 m exceed that of the first (start from rest)
@@ -60,8 +60,8 @@ def test_times_at_100_200_400_and_speed_rises_from_rest(paper):
 def test_race_against_solve_ivp(paper):
     """30 m from rest, push by push, re-integrated with solve_ivp from kinematics at every alpha."""
     setup, params = paper
-    r = pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=30.0)
-    ref = pushsprint.reference_race(setup, params, 0.100, 0.050, distance_m=30.0)
+    r = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=30.0)
+    ref = push_sprint.reference_race(setup, params, 0.100, 0.050, distance_m=30.0)
     assert ref["pushes"] == r.summary["cycles"]
     # the model's first push from rest is timed with a constant force per 0.5 deg (~1e-4 s)
     assert r.summary["t_30m_s"] == pytest.approx(ref["t_30m_s"], abs=5e-4)
@@ -71,8 +71,8 @@ def test_race_against_solve_ivp(paper):
 def test_torso_rules_keep_beta_where_they_should(paper):
     """cycle: one beta per push inside limits.torso_deg; fixed: seat.torso_deg at every push."""
     setup, params = paper
-    free = pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0)
-    fixed = pushsprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0, torso_rule="fixed")
+    free = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0)
+    fixed = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0, torso_rule="fixed")
     lo, hi = setup.limits.torso_deg
     assert free.pushes["beta_deg"].between(lo, hi).all()
     assert (free.pushes["beta_deg"] % 1 == 0).all()                  # the 1 deg grid
@@ -81,23 +81,23 @@ def test_torso_rules_keep_beta_where_they_should(paper):
 
 def test_unreachable_pelvis_is_a_reason_not_an_exception(paper):
     setup, params = paper
-    r = pushsprint.simulate(setup, params, 1.4, 1.4)
+    r = push_sprint.simulate(setup, params, 1.4, 1.4)
     assert not r.ok and r.reason == "no_reach" and "pelvis" in r.message
-    assert np.isinf(pushsprint.race_time(setup, params, 1.4, 1.4))
+    assert np.isinf(push_sprint.race_time(setup, params, 1.4, 1.4))
 
 
 def test_step_torso_rule_refused(paper):
     setup, params = paper
     with pytest.raises(InputError, match="torso_rule"):
-        pushsprint.simulate(setup, params, 0.1, 0.05, torso_rule="step")
+        push_sprint.simulate(setup, params, 0.1, 0.05, torso_rule="step")
 
 
 @pytest.mark.slow
 def test_race_time_many_matches_single(paper):
     setup, params = paper
     xs, ys = np.array([0.1, 0.3]), np.array([0.05, 0.3])
-    many = pushsprint.race_time(setup, params, xs, ys, distance_m=20.0)
-    one = [pushsprint.simulate(setup, params, x, y, distance_m=20.0).summary["t_s"]
+    many = push_sprint.race_time(setup, params, xs, ys, distance_m=20.0)
+    one = [push_sprint.simulate(setup, params, x, y, distance_m=20.0).summary["t_s"]
            for x, y in zip(xs, ys, strict=True)]
     np.testing.assert_allclose(many, one, rtol=1e-9)     # each push converged to PUSH_TOL
 

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from rcmodel.inputs.config import Setup
-from rcmodel.model import resistance
+from rcmodel.model.body import resistance
 
 
 def test_samozino_frontal_area_for_175m_60kg():

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from rcmodel.inputs.config import load
-from rcmodel.model import pushcruise
-from rcmodel.model.longdist import SEARCH_BOX_MM
+from rcmodel.model.paper.longdist import SEARCH_BOX_MM
+from rcmodel.model.push import cruise
 from rcmodel.studies import seat
 from rcmodel.studies.cycle_validation import PROPULSION_CYCLE
 
@@ -86,7 +86,7 @@ def test_wheel_top_optimum_satisfies_its_constraint(paper_study):
     # below the wheel top the switch forbids the position, above it the model runs as usual
     p = params.replace(seat_constraint="wheel_top")
     x = wt["cycle_shoulder_mm"][0] / 1000
-    below = seat.pushseat.cruise_positions(setup, p, [x], [(r_wheel_mm - 20) / 1000])
+    below = seat.push_seat.cruise_positions(setup, p, [x], [(r_wheel_mm - 20) / 1000])
     assert below["reason"][0] == "seat" and below["v_mean_m_s"][0] == 0.0
 
 
@@ -108,7 +108,7 @@ def test_speed_rises_beyond_the_box_edge(paper_study):
         assert _inside_closed_box((row["x_mm"], row["y_mm"])) == (off == 0.0)
     setup, params = load(seat.athlete_files()[0])
     x, y = (c / 1000 for c in free["cycle_shoulder_mm"])
-    direct = pushcruise.cruise(setup, params, x, y).at()["v_mean_m_s"]
+    direct = cruise.cruise(setup, params, x, y).at()["v_mean_m_s"]
     assert v.loc[0.0] == pytest.approx(direct, rel=1e-9)
 
 
@@ -138,7 +138,7 @@ def test_recovery_sensitivity_is_monotone_and_physical(paper_study):
     assert np.all(rec["recovery_time_s"].to_numpy() >= t - 1e-12)
     # frequency = 1 / (push time + recovery time), from the cycle itself
     setup, params = load(seat.athlete_files()[0])
-    c = pushcruise.cruise(setup, params.replace(recovery_min_s=float(t[0])), 0.0, 0.35)
+    c = cruise.cruise(setup, params.replace(recovery_min_s=float(t[0])), 0.0, 0.35)
     g = c.at()
     assert g["push_frequency_hz"] * (float(c.push_time_s) + float(c.recovery_time_s)) == \
         pytest.approx(1.0, rel=1e-9)

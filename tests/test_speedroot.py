@@ -1,4 +1,4 @@
-"""The lean long-distance terms and root (rcmodel.model.speedroot) against the full cycle terms."""
+"""The lean long-distance terms and root (rcmodel.model.paper.speedroot) against the full cycle terms."""
 
 import dataclasses
 
@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from rcmodel.inputs.config import Params, load
-from rcmodel.model import cycle, kinematics, longdist, speedroot, strength
-from rcmodel.model.resistance import energy_needed_coefficients
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.resistance import energy_needed_coefficients
+from rcmodel.model.paper import cycle, longdist, speedroot
 from rcmodel.model.search import grid_mm
 
 #: Shoulder positions around the paper's box, some beyond the reach and behind the axle [m].

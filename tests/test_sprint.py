@@ -14,7 +14,8 @@ import pytest
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
 from rcmodel.inputs import reference
-from rcmodel.model import cycle, kinematics, sprint
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import cycle, sprint
 
 D_WHEEL_M = 0.700  # paper sec. 2.3
 
@@ -340,7 +341,7 @@ def test_empty_input_gives_empty_arrays(paper):
 @pytest.mark.parametrize("distance", [100.0, 400.0])
 def test_speed_curve_figure(paper, distance):
     from rcmodel.figures.sprint import speed_curve
-    from rcmodel.model import wheelie
+    from rcmodel.model.body import wheelie
 
     setup, params = paper
     r = sprint.simulate(setup, params, 0.1, 0.05, distance_m=distance)

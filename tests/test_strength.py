@@ -5,7 +5,7 @@ import pytest
 
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import strength
+from rcmodel.model.body import strength
 
 # literature.md 1e-2 (RBDL Gymnast set in Anderson et al. 2007 form): C4, C5 per actuator
 C45 = {"shoulder flexion": (1.9045, 4.7626), "shoulder extension": (1.6259, 4.0644),

@@ -20,7 +20,11 @@ from rcmodel import io
 from rcmodel.apps import sweep
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import load
-from rcmodel.model import longdist, pushcruise, pushseat, pushsprint, resistance
+from rcmodel.model.body import resistance
+from rcmodel.model.paper import longdist
+from rcmodel.model.push import cruise
+from rcmodel.model.push import seat as push_seat
+from rcmodel.model.push import sprint as push_sprint
 from rcmodel.report import markdown, notebook, tables
 from rcmodel.studies.athlete import athlete_result, models_of
 from test_sweep import athlete_file, rcmodel, snapshot
@@ -44,7 +48,7 @@ def test_cycle_key_equals_the_model_functions_called_directly(paper_athlete, bot
     setup, params = paper_athlete
     cyc = both["cycle"]
     sx, sy = (v / 1000 for v in setup.seat.shoulder_mm)
-    direct = pushcruise.cruise(setup, params, sx, sy).at()
+    direct = cruise.cruise(setup, params, sx, sy).at()
     assert cyc["at_shoulder"]["shoulder_mm"] == list(setup.seat.shoulder_mm)
     for key in ("v_mean_m_s", "push_frequency_hz", "relative_push_time", "catch_deg",
                 "release_deg", "contact_arc_deg", "speed_min_m_s", "speed_max_m_s",
@@ -53,12 +57,12 @@ def test_cycle_key_equals_the_model_functions_called_directly(paper_athlete, bot
     for joint in ("shoulder", "elbow"):
         _close(cyc["at_shoulder"]["peak_joint_speed_deg_s"][joint],
                direct["peak_joint_speed_deg_s"][joint])
-    opt = pushseat.optimise(setup, params, steps_mm=(50.0, 10.0), refine=False)
+    opt = push_seat.optimise(setup, params, steps_mm=(50.0, 10.0), refine=False)
     assert cyc["optimum"]["shoulder_mm"] == pytest.approx(opt["shoulder_mm"], abs=1e-6)
     _close(cyc["optimum"]["v_mean_m_s"], opt["v_mean_m_s"])
     assert cyc["optimum"]["at_box_edge"] is opt["at_box_edge"]
     px, py = (v / 1000 for v in setup.seat.pelvis_mm)
-    race = pushsprint.simulate(setup, params, px, py)
+    race = push_sprint.simulate(setup, params, px, py)
     assert race.ok
     for key in ("t_100m_s", "v_end_m_s", "push_frequency_hz"):
         _close(cyc["sprint"][key], race.summary[key])

@@ -81,7 +81,7 @@ def _wait(page, js, arg, what, errors=()):
 
 def _expected_sprint_readout(arm_length_mm: float) -> str:
     from rcmodel.inputs import config
-    from rcmodel.model import sprint
+    from rcmodel.model.paper import sprint
 
     setup, params = config.load()
     s = setup.replace(**{"athlete.arm_length_mm": arm_length_mm})

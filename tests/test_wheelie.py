@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from rcmodel.model import sprint, wheelie
+from rcmodel.model.body import wheelie
+from rcmodel.model.paper import sprint
 
 G = 9.81
 

@@ -10,7 +10,7 @@ pytest.importorskip("ipywidgets")
 from rcmodel.apps import widgets
 from rcmodel.figures import interactive  # noqa: E402
 from rcmodel.inputs import config  # noqa: E402
-from rcmodel.model import cycle, longdist, sprint
+from rcmodel.model.paper import cycle, longdist, sprint
 from rcmodel.studies import slider_grids  # noqa: E402
 
 
@@ -246,11 +246,11 @@ def test_output_widgets_hold_the_whole_current_figure(paper):
 
 
 def test_cycle_model_toggle_shows_the_push_recovery_cruise(app, paper):
-    from rcmodel.model import pushcruise
+    from rcmodel.model.push import cruise
 
     setup, params = paper
     app.set(model="cycle", shoulder_y_mm=340)
-    expected = pushcruise.cruise(setup, params, 0.080, 0.340)
+    expected = cruise.cruise(setup, params, 0.080, 0.340)
     assert app.last["ok"] and app.last["model"] == "cycle"
     assert f"v_mean = {float(expected.v_mean_m_s):.3f} m/s" in app.readout_text
     assert "Cycle model" in app.fig_right.layout.title.text and len(app.fig_right.data) > 0

@@ -187,7 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_kinematics(args) -> int:
-    from rcmodel.model import kinematics
+    from rcmodel.model.body import kinematics
 
     setup, params = load(args.athlete, args.params)
     x, y = (v / 1000 for v in args.shoulder_mm)
@@ -208,7 +208,7 @@ def cmd_kinematics(args) -> int:
 
 
 def cmd_cycle(args) -> int:
-    from rcmodel.model import cycle
+    from rcmodel.model.paper import cycle
 
     setup, params = load(args.athlete, args.params)
     x, y = (v / 1000 for v in args.shoulder_mm)
@@ -227,7 +227,7 @@ def cmd_cycle(args) -> int:
 
 
 def cmd_long(args) -> int:
-    from rcmodel.model import longdist
+    from rcmodel.model.paper import longdist
 
     setup, params = load(args.athlete, args.params)
     if args.model == "cycle":
@@ -251,23 +251,24 @@ def cmd_long(args) -> int:
 
 
 def cmd_map(args) -> int:
-    from rcmodel.model import longdist, search
+    from rcmodel.model import search
+    from rcmodel.model.paper import longdist
 
     setup, params = load(args.athlete, args.params)
     for name, (a, b) in (("--x-mm", args.x_mm), ("--y-mm", args.y_mm)):
         if not a < b:
             raise InputError(f"{name} = {a:g} {b:g}: needs A < B")
-    from rcmodel.model import kinematics
+    from rcmodel.model.body import kinematics
 
     n = search.grid_size(*args.x_mm, args.step_mm) * search.grid_size(*args.y_mm, args.step_mm)
     search.check_work("--step-mm", f"{args.step_mm:g}", n, kinematics.ALPHA_DEG.size, "alpha steps")
     xs = search.grid_mm(*args.x_mm, args.step_mm)
     ys = search.grid_mm(*args.y_mm, args.step_mm)
     if args.model == "cycle":
-        from rcmodel.model import pushseat
+        from rcmodel.model.push import seat as push_seat
 
         search.check_work("--step-mm", f"{args.step_mm:g}", n, *_CYCLE_COST)
-        _emit_table(pushseat.cruise_map(setup, params, xs, ys).to_frame().round(6), args.csv)
+        _emit_table(push_seat.cruise_map(setup, params, xs, ys).to_frame().round(6), args.csv)
         return 0
     m = longdist.speed_map(setup, params, xs, ys, speed_m_s=args.speed_m_s)
     _emit_text(m.to_csv(), args.csv)
@@ -279,19 +280,22 @@ _CYCLE_COST = (24 * 720, "hand-force evaluations: ~24 speeds x 720 half-degree p
 
 
 def _long_cycle(args, setup, params) -> int:
-    """``long --model cycle``: the push-recovery model's cruising cycle (rcmodel.model.pushcruise)."""
-    from rcmodel.model import longdist, pushcruise, pushseat, search
+    """``long --model cycle``: the push-recovery model's cruising cycle (rcmodel.model.push.cruise)."""
+    from rcmodel.model import search
+    from rcmodel.model.paper import longdist
+    from rcmodel.model.push import cruise
+    from rcmodel.model.push import seat as push_seat
 
     if args.optimise:
         box = longdist.SEARCH_BOX_MM
         search.check_work("--step-mm", " ".join(f"{v:g}" for v in args.step_mm),
                           search.search_positions(box["x"], box["y"], tuple(args.step_mm)),
                           *_CYCLE_COST)
-        out = pushseat.optimise(setup, params, steps_mm=tuple(args.step_mm))
+        out = push_seat.optimise(setup, params, steps_mm=tuple(args.step_mm))
     else:
         x, y = (v / 1000 for v in args.shoulder_mm)
         out = {"shoulder_mm": list(args.shoulder_mm),
-               **pushcruise.cruise(setup, params, x, y).at()}
+               **cruise.cruise(setup, params, x, y).at()}
     out.update({"model": "cycle", "athlete": setup.name, "params": params.name})
     if args.json:
         _emit_json(out)
@@ -398,7 +402,8 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_sprint(args) -> int:
-    from rcmodel.model import sprint, wheelie
+    from rcmodel.model.body import wheelie
+    from rcmodel.model.paper import sprint
 
     setup, params = load(args.athlete, args.params)
     if args.pelvis_mm is None:
@@ -436,18 +441,18 @@ def cmd_sprint(args) -> int:
 
 
 def _sprint_cycle(args, setup, params) -> int:
-    """``sprint --model cycle``: the push-recovery race (:mod:`rcmodel.model.pushsprint`)."""
-    from rcmodel.model import pushsprint
+    """``sprint --model cycle``: the push-recovery race (:mod:`rcmodel.model.push.sprint`)."""
+    from rcmodel.model.push import sprint as push_sprint
 
     if args.optimise:
         # the paper model's default grid (20 2) is too fine for integrated races: 50 10 instead
-        steps = (pushsprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
+        steps = (push_sprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
                  else tuple(args.step_mm))
-        opt = pushsprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m)
+        opt = push_sprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m)
         x, y = (v / 1000 for v in opt["pelvis_mm"])
     else:
         opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)
-    res = pushsprint.simulate(setup, params, x, y, distance_m=args.distance_m)
+    res = push_sprint.simulate(setup, params, x, y, distance_m=args.distance_m)
     if not res.ok:     # a model outcome: the same one line and exit status as bad input
         print(f"rcmodel {args.command}: error: {res.message}", file=sys.stderr)
         return 2
@@ -471,8 +476,10 @@ def _check_work(args) -> None:
     if args.command not in ("long", "sprint") or not getattr(args, "optimise", False):
         return
     if getattr(args, "model", "paper") != "paper":
-        return  # the push-recovery model bounds its own search (rcmodel.model.pushsprint)
-    from rcmodel.model import kinematics, longdist, search, sprint
+        return  # the push-recovery model bounds its own search (rcmodel.model.push.sprint)
+    from rcmodel.model import search
+    from rcmodel.model.body import kinematics
+    from rcmodel.model.paper import longdist, sprint
 
     value = " ".join(f"{v:g}" for v in args.step_mm)
     box = (longdist if args.command == "long" else sprint).SEARCH_BOX_MM

@@ -18,8 +18,10 @@ from rcmodel import figures as _figures
 from rcmodel.errors import REASONS, InputError, reason_message
 from rcmodel.figures.sprint import speed_curve
 from rcmodel.inputs import config, fields
-from rcmodel.model import cycle, longdist, pushcruise, resistance
-from rcmodel.model import sprint as sprint_model
+from rcmodel.model.body import resistance
+from rcmodel.model.paper import cycle, longdist
+from rcmodel.model.paper import sprint as sprint_model
+from rcmodel.model.push import cruise
 
 MODES = {"long": "Long distance", "sprint": "Sprint (100 m)"}
 
@@ -173,13 +175,13 @@ MODELS = {"paper": "Paper model", "cycle": "Cycle model"}
 
 
 def compute_cycle(setup, params, state) -> dict:
-    """Long distance with the push-recovery model (:func:`rcmodel.model.pushcruise.cruise`).
+    """Long distance with the push-recovery model (:func:`rcmodel.model.push.cruise.cruise`).
 
     The mean cruising speed of a periodic push + recovery cycle at the slider shoulder, with the
     speed trace of one cycle.
     """
     x_mm, y_mm = state["shoulder_x_mm"], state["shoulder_y_mm"]
-    res = pushcruise.cruise(setup, params, x_mm / 1000.0, y_mm / 1000.0, trace=True)
+    res = cruise.cruise(setup, params, x_mm / 1000.0, y_mm / 1000.0, trace=True)
     out = {"model": "cycle", "cruise": res, "v_max_m_s": float(res.v_mean_m_s),
            "shoulder_mm": (x_mm, y_mm)}
     reason = str(res.reason)

@@ -13,10 +13,10 @@ Structure (testable without a browser)
     runs without widgets are in :mod:`rcmodel.apps.live`.
 ``App.compute(state) -> dict``
     the model part of a slider change, no widgets involved: a validated ``Setup.replace`` copy of
-    the chosen athlete file, then :func:`rcmodel.model.longdist.max_speed` and
-    :func:`rcmodel.model.cycle.evaluate` (long distance, paper model),
-    :func:`rcmodel.model.pushcruise.cruise` (long distance, cycle model: the push + recovery
-    cycle, about 0.3 s) or :func:`rcmodel.model.sprint.simulate` (sprint). It never raises for
+    the chosen athlete file, then :func:`rcmodel.model.paper.longdist.max_speed` and
+    :func:`rcmodel.model.paper.cycle.evaluate` (long distance, paper model),
+    :func:`rcmodel.model.push.cruise.cruise` (long distance, cycle model: the push + recovery
+    cycle, about 0.3 s) or :func:`rcmodel.model.paper.sprint.simulate` (sprint). It never raises for
     bad input: an :class:`rcmodel.errors.InputError`, or a hand that cannot
     hold the rim, comes back as ``{"ok": False, "message": ...}``. ``result["model_ms"]`` is the
     time it took: about 10 ms for either mode with the default rules (target <= 100 ms,
@@ -39,7 +39,7 @@ one resets every slider to that file's value (with the set's overrides applied).
 athlete-file fields through ``Setup.replace`` (validated like a file, so an out-of-range value is
 a readout message). ``CdA`` always sets a number, also for a file that says ``samozino``.
 Long-distance mode: shoulder X/Y with the trunk fixed at the torso angle. Sprint mode: pelvis X/Y,
-the torso rule of :mod:`rcmodel.model.sprint` (default: the parameter set's), and the torso angle, which
+the torso rule of :mod:`rcmodel.model.paper.sprint` (default: the parameter set's), and the torso angle, which
 is an input only with the ``fixed`` rule (otherwise the race picks the angle and the workspace is
 drawn at the last cycle's angle).
 
@@ -175,7 +175,7 @@ class App:
         self.model = w.ToggleButtons(options=[(v, k) for k, v in MODELS.items()], value="paper",
                                      style={"button_width": "140px"},
                                      tooltips=["the paper's model: energy of one push at v_max",
-                                               "push + recovery cycle (rcmodel.model.pushcruise)"])
+                                               "push + recovery cycle (rcmodel.model.push.cruise)"])
         self.mode = w.ToggleButtons(options=[(v, k) for k, v in MODES.items()], value=mode,
                                     style={"button_width": "140px"})
         self.torso_rule = w.Dropdown(options=list(CHOICES["torso_rule"]), description="torso rule",
@@ -382,7 +382,7 @@ class App:
         # the model toggle is for long distance (the cycle model's sprint: rcmodel sprint --model)
         self.model.layout.display = None if mode == "long" else "none"
         # long distance: the fixed trunk's angle. Sprint: an input only with the ``fixed`` rule;
-        # the other rules pick the best angle inside limits.torso_deg (rcmodel.model.sprint)
+        # the other rules pick the best angle inside limits.torso_deg (rcmodel.model.paper.sprint)
         self.sliders["torso_deg"].disabled = mode == "sprint" and self.torso_rule.value != "fixed"
 
     # ---- display -----------------------------------------------------------------------------

@@ -24,7 +24,7 @@ def _no_contact_spans(alpha_deg, reachable):
 def energy_vs_alpha(result, *, title=None) -> go.Figure:
     """Cumulative cycle energy vs alpha, no-contact range hatched; torques and joint speeds below.
 
-    ``result`` is a :class:`rcmodel.model.cycle.CycleResult` (``rcmodel.model.cycle.evaluate``).
+    ``result`` is a :class:`rcmodel.model.paper.cycle.CycleResult` (``rcmodel.model.paper.cycle.evaluate``).
     """
     a = result.alpha_deg
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06,

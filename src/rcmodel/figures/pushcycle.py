@@ -99,8 +99,8 @@ def seat_maps(paper_map, cycle_map, *, paper_best_mm=None, cycle_best_mm=None,
     """The two models' cruising-speed maps over the shoulder, side by side, one colour scale.
 
     Each map is an object with ``x_mm``, ``y_mm`` and ``v_max_m_s`` or ``v_mean_m_s`` (ny, nx)
-    (the paper model's :class:`rcmodel.model.longdist.SpeedMap`; the cycle model's
-    :class:`rcmodel.model.pushseat.CruiseMap`).
+    (the paper model's :class:`rcmodel.model.paper.longdist.SpeedMap`; the cycle model's
+    :class:`rcmodel.model.push.seat.CruiseMap`).
     """
     fig = make_subplots(rows=1, cols=2, horizontal_spacing=0.1,
                         subplot_titles=("paper model: v_max (constant speed)",
@@ -136,9 +136,9 @@ def seat_maps(paper_map, cycle_map, *, paper_best_mm=None, cycle_best_mm=None,
 def sprint_curves(cycle_result, paper_result=None, reference=None, *, title=None) -> go.Figure:
     """The push-recovery model's continuous sprint curve, the paper model's and the race data.
 
-    ``cycle_result`` is :class:`rcmodel.model.pushsprint.PushSprintResult` (drawn by
+    ``cycle_result`` is :class:`rcmodel.model.push.sprint.PushSprintResult` (drawn by
     :func:`rcmodel.figures.sprint.speed_curve` with the race data); ``paper_result`` a
-    :class:`rcmodel.model.sprint.SprintResult` added as a dashed grey line.
+    :class:`rcmodel.model.paper.sprint.SprintResult` added as a dashed grey line.
     """
     fig = speed_curve(cycle_result, reference=reference, title=title or (
         f"{cycle_result.distance_m:g} m from rest: the push–recovery model (black, every sample) "

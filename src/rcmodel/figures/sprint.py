@@ -1,6 +1,7 @@
 """Sprint speed curve (the paper's Fig. 5): model against time and distance, race data as points.
 
-Figure code only: it draws what :func:`rcmodel.model.sprint.simulate`, :func:`rcmodel.model.wheelie.check` and
+Figure code only: it draws what :func:`rcmodel.model.paper.sprint.simulate`,
+:func:`rcmodel.model.body.wheelie.check` and
 :func:`rcmodel.inputs.reference.race_data` return. Reference numbers are summary values (no published curve
 was available), so each is drawn as what it is: a maximal speed at a known place as a marker, a
 split or race mean speed as a horizontal segment over its distance, a race time or the place of a
@@ -31,12 +32,12 @@ def speed_curve(result, reference=None, wheelie=None, *, title=None, show_accele
 
     Parameters
     ----------
-    result : rcmodel.model.sprint.SprintResult
+    result : rcmodel.model.paper.sprint.SprintResult
         The race (its ``trace()`` breakpoints, ``table`` and ``summary``).
     reference : pandas.DataFrame, optional
         :func:`rcmodel.inputs.reference.race_data` (or a subset). Rows of another race length than the
         result's are left out, except maximal speeds and their places (drawn for any sprint).
-    wheelie : rcmodel.model.wheelie.WheelieCheck, optional
+    wheelie : rcmodel.model.body.wheelie.WheelieCheck, optional
         Draws the per-cycle mean acceleration on a right-hand axis of the time plot, the
         critical acceleration g d / h as a dashed line, and the margin in an annotation.
     """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import plotly.graph_objects as go
 
-from rcmodel.model import kinematics
+from rcmodel.model.body import kinematics
 
 
 def _circle(r, n=181):

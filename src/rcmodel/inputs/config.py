@@ -405,7 +405,7 @@ class Params:
     #: The paper's alpha labels: ``ours`` or counted from the top ``along_push``
     #: (alpha_paper = 360 - alpha); used when contact windows are compared with the paper.
     alpha_label: str = "ours"
-    # Push-recovery ("cycle") model, rcmodel.model.pushcycle; sources in its docstrings.
+    # Push-recovery ("cycle") model, rcmodel.model.push.stroke; sources in its docstrings.
     #: Arms pushing the rims at the same time (both, in racing).
     cycle_arms: int = _spec(2, 1, 2, kind=int)
     #: Hand-rim contact: ``grip`` (press, F_t <= mu F_n), ``press`` (F_n >= 0) or ``free``.
@@ -428,7 +428,7 @@ class Params:
     #: Recovery duration from the ``joints`` ranges, or the rest of the ``revolution``.
     recovery_rule: str = "joints"
     #: Seat search constraint of the cycle model: ``none``, or ``wheel_top`` (shoulder no lower
-    #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.pushseat.allowed).
+    #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.push.seat.allowed).
     seat_constraint: str = "none"
     #: Athlete-file fields replaced by this set, by dotted name.
     overrides: dict = field(default_factory=dict)

@@ -17,6 +17,14 @@ from rcmodel.errors import InputError
 #: Most arm-model evaluations one command may ask for: a map or the long-distance search counts
 #: positions x alpha steps (about 1e6 per second on one core of the reference machine, so this is
 #: about 90 s); the sprint search counts positions x torso angles x (alpha steps + cycles).
+#: The long-distance models' shoulder search box [mm] (X forward, Y up from the rear axle); both
+#: families search it (:func:`rcmodel.model.paper.longdist.optimise`,
+#: :func:`rcmodel.model.push.seat.optimise`).
+SHOULDER_BOX_MM = {"x": (-100.0, 200.0), "y": (200.0, 500.0)}
+#: The sprint models' pelvis search box [mm] (X_pelvis backwards from the rear axle, Y up); see
+#: :data:`rcmodel.model.paper.sprint.SEARCH_BOX_MM` for why these limits.
+SPRINT_BOX_MM = {"x": (0.0, 500.0), "y": (0.0, 500.0)}
+
 MAX_GRID_WORK = 100_000_000
 MAX_SPRINT_WORK = 400_000_000
 

@@ -15,7 +15,12 @@ from rcmodel import __version__
 from rcmodel.errors import InputError, one_line
 from rcmodel.inputs.config import Params, Setup
 from rcmodel.io import canonical
-from rcmodel.model import longdist, pushcruise, pushseat, pushsprint, resistance, search, sprint, wheelie
+from rcmodel.model import search
+from rcmodel.model.body import resistance, wheelie
+from rcmodel.model.paper import longdist, sprint
+from rcmodel.model.push import cruise
+from rcmodel.model.push import seat as push_seat
+from rcmodel.model.push import sprint as push_sprint
 
 #: Long-distance search: the paper's grids (:data:`rcmodel.model.search.PAPER_GRIDS`) and a
 #: continuous refinement; ``quick`` is a coarser preview than ``search.QUICK_GRIDS`` (50 mm then
@@ -23,11 +28,11 @@ from rcmodel.model import longdist, pushcruise, pushseat, pushsprint, resistance
 LONG_STEPS_MM = {False: search.PAPER_GRIDS.long_steps_mm, True: (50.0, 10.0)}
 #: Sprint pelvis search: the paper's grids and a refinement; ``quick``: 100 mm then 25 mm.
 SPRINT_STEPS_MM = {False: search.PAPER_GRIDS.sprint_steps_mm, True: (100.0, 25.0)}
-#: Push-recovery model's shoulder search (:func:`rcmodel.model.pushseat.optimise`): as the paper's.
+#: Push-recovery model's shoulder search (:func:`rcmodel.model.push.seat.optimise`): as the paper's.
 CYCLE_STEPS_MM = LONG_STEPS_MM
 #: Which race models a result holds (``rcmodel sweep --model``); ``both`` is the default.
 MODELS = ("paper", "cycle", "both")
-#: Keys of the push-recovery sprint kept in a result (:func:`rcmodel.model.pushsprint.simulate`).
+#: Keys of the push-recovery sprint kept in a result (:func:`rcmodel.model.push.sprint.simulate`).
 CYCLE_SPRINT_KEYS = ("pelvis_mm", "t_100m_s", "v_end_m_s", "v_max_m_s", "cycles",
                      "push_frequency_hz", "beta_deg_range")
 
@@ -98,28 +103,28 @@ def cycle_result(setup: Setup, params: Params, *, quick: bool = False,
     """The push-recovery model's part of :func:`athlete_result` (issue 13).
 
     ``at_shoulder``: the cruising cycle at the athlete file's shoulder (the keys of
-    ``rcmodel long --model cycle --json``, :meth:`rcmodel.model.pushcruise.Cruise.at`);
-    ``optimum``: the best shoulder for the mean speed (:func:`rcmodel.model.pushseat.optimise`,
+    ``rcmodel long --model cycle --json``, :meth:`rcmodel.model.push.cruise.Cruise.at`);
+    ``optimum``: the best shoulder for the mean speed (:func:`rcmodel.model.push.seat.optimise`,
     grids :data:`CYCLE_STEPS_MM`); ``best``: the cruising cycle there; ``sprint``: the 100 m race
     from rest at the athlete file's pelvis (:data:`CYCLE_SPRINT_KEYS` of
-    :func:`rcmodel.model.pushsprint.simulate`, or ``{"pelvis_mm", "error"}``). The pelvis search
+    :func:`rcmodel.model.push.sprint.simulate`, or ``{"pelvis_mm", "error"}``). The pelvis search
     of this model is not run (tens of seconds per athlete). ``paper_model`` (only beside the
     paper's ``long`` result): the paper model's push frequency at the same shoulder, one push
-    per wheel revolution (v_max / (pi D_wheel), :func:`rcmodel.model.resistance.cycle_distance_m`),
+    per wheel revolution (v_max / (pi D_wheel), :func:`rcmodel.model.body.resistance.cycle_distance_m`),
     and whether its best shoulder lies on the search box's edge.
     """
     steps = CYCLE_STEPS_MM[bool(quick)]
     sx, sy = (v / 1000.0 for v in setup.seat.shoulder_mm)
-    opt = pushseat.optimise(setup, params, steps_mm=steps, refine=not quick)
+    opt = push_seat.optimise(setup, params, steps_mm=steps, refine=not quick)
     bx, by = (v / 1000.0 for v in opt["shoulder_mm"])
     px, py = (v / 1000.0 for v in setup.seat.pelvis_mm)
-    race = pushsprint.simulate(setup, params, px, py).to_dict()
+    race = push_sprint.simulate(setup, params, px, py).to_dict()
     out = {
         "at_shoulder": {"shoulder_mm": list(setup.seat.shoulder_mm),
-                        **pushcruise.cruise(setup, params, sx, sy).at()},
+                        **cruise.cruise(setup, params, sx, sy).at()},
         "optimum": {**opt, "steps_mm": list(steps), "refine": not quick},
         "best": {"shoulder_mm": list(opt["shoulder_mm"]),
-                 **pushcruise.cruise(setup, params, bx, by).at()},
+                 **cruise.cruise(setup, params, bx, by).at()},
         "sprint": race if "error" in race else {k: race[k] for k in CYCLE_SPRINT_KEYS},
         "sprint_optimised": False,
     }
@@ -127,7 +132,7 @@ def cycle_result(setup: Setup, params: Params, *, quick: bool = False,
         v, best_mm = paper["seat"].get("v_max_m_s"), paper["best"].get("shoulder_mm")
         out["paper_model"] = {
             "seat_push_frequency_hz": None if v is None else v / resistance.cycle_distance_m(setup),
-            "best_at_box_edge": None if best_mm is None else pushseat.at_edge(best_mm),
+            "best_at_box_edge": None if best_mm is None else push_seat.at_edge(best_mm),
         }
     return out
 
@@ -153,7 +158,7 @@ def sprint_result(setup: Setup, params: Params, *, quick: bool = False) -> dict:
     """The sprint part of :func:`athlete_result`.
 
     ``seat``: the 100 m race at the athlete file's ``seat.pelvis_mm``; ``optimum``: the
-    coarse/fine/refined pelvis search (:func:`rcmodel.model.sprint.optimise`, box and ``at_edge``);
+    coarse/fine/refined pelvis search (:func:`rcmodel.model.paper.sprint.optimise`, box and ``at_edge``);
     ``best``: the race at the refined pelvis; ``wheelie``: the wheelie check of that race (``None``
     without a race). A seat that gives no race has ``{"pelvis_mm", "error"}`` instead (one line,
     never NaN).

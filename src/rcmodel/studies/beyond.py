@@ -18,7 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.inputs.reference import race_data
-from rcmodel.model import longdist, pushcruise, pushseat, pushsprint, sprint
+from rcmodel.model.paper import longdist, sprint
+from rcmodel.model.push import cruise
+from rcmodel.model.push import seat as push_seat
+from rcmodel.model.push import sprint as push_sprint
 from rcmodel.model.search import grid_mm
 from rcmodel.studies import cycle_validation
 
@@ -33,7 +36,7 @@ def one_cycle(setup=None, params=None) -> dict:
     """The cruising cycle at ``seat.shoulder_mm``: its trace, its summary, the paper's v_max."""
     setup, params = _load(setup, params)
     x, y = (v / 1000 for v in setup.seat.shoulder_mm)
-    cr = pushcruise.cruise(setup, params, x, y, trace=True)
+    cr = cruise.cruise(setup, params, x, y, trace=True)
     v_paper = float(longdist.max_speed(setup, params, x, y).v_max_m_s)
     return {"trace": cr.trace, "summary": cr.at(), "v_paper_m_s": v_paper,
             "shoulder_mm": list(setup.seat.shoulder_mm)}
@@ -43,7 +46,7 @@ def one_cycle(setup=None, params=None) -> dict:
 class SprintPair:
     """Both models' race from rest at one pelvis, the race data and the measured cycle data."""
 
-    cycle: pushsprint.PushSprintResult
+    cycle: push_sprint.PushSprintResult
     paper: sprint.SprintResult
     races: object
     measured: object
@@ -53,7 +56,7 @@ def sprint_pair(setup=None, params=None, pelvis_mm=None, distance_m=100.0) -> Sp
     """Both sprints from rest at ``pelvis_mm`` over ``distance_m``.
 
     ``pelvis_mm``: (x, y) [mm], None for the seat's, or ``"paper_best"`` for the paper sprint
-    model's optimal pelvis (:func:`rcmodel.model.sprint.optimise`, the paper's search box).
+    model's optimal pelvis (:func:`rcmodel.model.paper.sprint.optimise`, the paper's search box).
     """
     setup, params = _load(setup, params)
     if isinstance(pelvis_mm, str):
@@ -61,7 +64,7 @@ def sprint_pair(setup=None, params=None, pelvis_mm=None, distance_m=100.0) -> Sp
             raise ValueError(f"pelvis_mm = {pelvis_mm!r}: allowed (x, y), None or 'paper_best'")
         pelvis_mm = sprint.optimise(setup, params, distance_m=distance_m).refined["pelvis_mm"]
     x, y = (v / 1000 for v in (pelvis_mm or setup.seat.pelvis_mm))
-    return SprintPair(cycle=pushsprint.simulate(setup, params, x, y, distance_m),
+    return SprintPair(cycle=push_sprint.simulate(setup, params, x, y, distance_m),
                       paper=sprint.simulate(setup, params, x, y, distance_m),
                       races=race_data(), measured=cycle_validation.propulsion_cycle())
 
@@ -71,7 +74,7 @@ class SeatMaps:
     """Both models' cruising speed over the shoulder grid, and each map's best point [mm]."""
 
     paper: longdist.SpeedMap
-    cycle: pushseat.CruiseMap
+    cycle: push_seat.CruiseMap
     paper_best_mm: tuple
     cycle_best_mm: tuple
     paper_edge: bool
@@ -79,12 +82,12 @@ class SeatMaps:
 
 
 def seat_maps(setup=None, params=None, step_mm=25.0) -> SeatMaps:
-    """Both maps over :data:`rcmodel.model.longdist.SEARCH_BOX_MM` at ``step_mm``."""
+    """Both maps over :data:`rcmodel.model.paper.longdist.SEARCH_BOX_MM` at ``step_mm``."""
     setup, params = _load(setup, params)
     box = longdist.SEARCH_BOX_MM
     xs, ys = grid_mm(*box["x"], step_mm), grid_mm(*box["y"], step_mm)
     pm = longdist.speed_map(setup, params, xs, ys)
-    cm = pushseat.cruise_map(setup, params, xs, ys)
+    cm = push_seat.cruise_map(setup, params, xs, ys)
     pb, cb = pm.best()[:2], cm.best()[:2]
 
     def edge(p):

@@ -27,7 +27,9 @@ import yaml
 from rcmodel import io, paper
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import PARAMETERS_DIR, Params, Setup
-from rcmodel.model import kinematics, longdist, search, sprint
+from rcmodel.model import search
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import longdist, sprint
 from rcmodel.studies.unknowns import get_value
 
 #: The paper's results keyed like :func:`model_numbers` (values from :mod:`rcmodel.paper`).

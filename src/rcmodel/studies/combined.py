@@ -44,7 +44,9 @@ import numpy as np
 
 from rcmodel import io, paper
 from rcmodel.inputs.config import DATA_DIR, PARAMETERS_DIR, Params, Setup
-from rcmodel.model import kinematics, longdist, search, sprint
+from rcmodel.model import search
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import longdist, sprint
 from rcmodel.studies import calibrate, variants
 
 SEARCH_PATH = DATA_DIR / "reference" / "combined_search.json"

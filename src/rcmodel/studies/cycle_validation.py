@@ -4,11 +4,11 @@ The measured numbers are ``data/reference/propulsion_cycle.csv`` (each row: valu
 condition, source key and the research notes' certainty code, ``data/sources/propulsion-cycle.md``)
 and the race times of ``data/reference/race_data.csv``. The model numbers come from
 
-* the paper's models (:mod:`rcmodel.model.longdist`, :mod:`rcmodel.model.sprint`): one push per
+* the paper's models (:mod:`rcmodel.model.paper.longdist`, :mod:`rcmodel.model.paper.sprint`): one push per
   wheel revolution at constant speed, the hand on the rim over the whole reachable arc, so the push
   frequency is v / (pi D_wheel), the relative push time is the reachable share of the revolution
   and the speed does not vary within a cycle;
-* the push-recovery model (:mod:`rcmodel.model.pushcruise`, :mod:`rcmodel.model.pushsprint`).
+* the push-recovery model (:mod:`rcmodel.model.push.cruise`, :mod:`rcmodel.model.push.sprint`).
 
 Angles: the model's alpha is 0 at top dead centre and grows towards the rear, and the hand moves
 towards decreasing alpha. The measured catch and release (CN) do not state their reference; they
@@ -24,7 +24,8 @@ import numpy as np
 import pandas as pd
 
 from rcmodel.inputs.reference import REFERENCE_DIR, race_data
-from rcmodel.model import cycle, kinematics, longdist, sprint
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import cycle, longdist, sprint
 
 PROPULSION_CYCLE = REFERENCE_DIR / "propulsion_cycle.csv"
 #: Certainty codes of the research notes (``data/sources/propulsion-cycle.md``).
@@ -57,7 +58,7 @@ def travel_angle_deg(alpha_deg):
     """Angle from top dead centre along the hand's travel [deg]: (360 - alpha) mod 360.
 
     The model's alpha grows towards the rear while the hand moves towards decreasing alpha
-    (:mod:`rcmodel.model.kinematics`); a measured angle "from the top, in the push direction"
+    (:mod:`rcmodel.model.body.kinematics`); a measured angle "from the top, in the push direction"
     is this one. The reference of the measured angles (CN) is not stated: an assumption.
 
     >>> float(travel_angle_deg(260.0)), float(travel_angle_deg(70.0))
@@ -200,10 +201,10 @@ def cycle_cruising(setup, params, shoulder_mm=None) -> dict:
 
     Keys as :func:`paper_cruising` (catch and release along the hand's travel from the top).
     """
-    from rcmodel.model import pushcruise
+    from rcmodel.model.push import cruise
 
     x_mm, y_mm = shoulder_mm if shoulder_mm is not None else setup.seat.shoulder_mm
-    r = pushcruise.cruise(setup, params, x_mm / 1000, y_mm / 1000).at()
+    r = cruise.cruise(setup, params, x_mm / 1000, y_mm / 1000).at()
     drive, rec = r["peak_joint_speed_deg_s"], r.get("recovery_joint_speed_deg_s") or {}
     return {"shoulder_mm": [float(x_mm), float(y_mm)], "v_mean_m_s": r["v_mean_m_s"],
             "push_frequency_hz": r["push_frequency_hz"],
@@ -221,10 +222,10 @@ def cycle_cruising(setup, params, shoulder_mm=None) -> dict:
 
 def cycle_races(setup, params, pelvis_mm=None, distances_m=(100.0, 200.0, 400.0)) -> dict:
     """The push-recovery sprint from rest at a pelvis [mm] (default: the seat's): race times."""
-    from rcmodel.model import pushsprint
+    from rcmodel.model.push import sprint as push_sprint
 
     x_mm, y_mm = pelvis_mm if pelvis_mm is not None else setup.seat.pelvis_mm
-    r = pushsprint.simulate(setup, params, x_mm / 1000, y_mm / 1000, distance_m=max(distances_m))
+    r = push_sprint.simulate(setup, params, x_mm / 1000, y_mm / 1000, distance_m=max(distances_m))
     s = r.summary
     rel = r.pushes["relative_push_time"].to_numpy()
     t_end = r.pushes["t_catch_s"].to_numpy() + 1 / r.pushes["push_frequency_hz"].to_numpy()

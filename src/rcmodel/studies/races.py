@@ -1,13 +1,13 @@
 """The sprint page's questions: races at named pelvis positions, the wheelie check, longer sprints.
 
-Each function runs :func:`rcmodel.model.sprint.simulate` and returns a table or glue texts; a seat
+Each function runs :func:`rcmodel.model.paper.sprint.simulate` and returns a table or glue texts; a seat
 that gives no race is reported with its one-line reason, never an exception.
 """
 
 from __future__ import annotations
 
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import sprint
+from rcmodel.model.paper import sprint
 
 
 def race_text(setup: Setup, params: Params, pelvis_mm) -> str:
@@ -19,7 +19,7 @@ def race_text(setup: Setup, params: Params, pelvis_mm) -> str:
 
 
 def wheelie_table(checks: dict):
-    """One row per race (label -> :class:`rcmodel.model.wheelie.WheelieCheck`)."""
+    """One row per race (label -> :class:`rcmodel.model.body.wheelie.WheelieCheck`)."""
     import pandas as pd
 
     return pd.DataFrame([{"race": name, "largest cycle-mean acceleration [m/s2]": c.a_max_m_s2,

@@ -14,7 +14,9 @@ import numpy as np
 from rcmodel import paper
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import kinematics, longdist, search, sprint
+from rcmodel.model import search
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import longdist, sprint
 from rcmodel.studies import calibrate, variants
 
 
@@ -92,7 +94,7 @@ def refinement_check(setup: Setup, params: Params, optimum: search.Optimum, *,
                      map_step_mm: float = 10.0, radius_mm: float = 20.0) -> dict[str, str]:
     """Can refining a 20 mm grid add the paper's gain? The largest rise within one coarse step.
 
-    Maps v_max over :data:`rcmodel.model.longdist.SEARCH_BOX_MM` at ``map_step_mm`` and compares
+    Maps v_max over :data:`rcmodel.model.paper.longdist.SEARCH_BOX_MM` at ``map_step_mm`` and compares
     :func:`rcmodel.studies.calibrate.largest_rise_within` with the paper's gain
     (:func:`paper_refinement`) and with our own coarse-to-fine gain.
     """

@@ -10,7 +10,8 @@ import numpy as np
 
 from rcmodel import paper
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import kinematics, longdist
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import longdist
 
 
 def _m(position_mm):
@@ -23,7 +24,7 @@ def elbow_cut_scan(setup: Setup, params: Params, cuts_deg, *,
 
     For each ``cut`` the athlete file's ``limits.elbow_deg`` becomes ``[cut, stated maximum]``;
     the window comes from the Annex kinematics at ``beta_deg`` (default ``seat.torso_deg``), the
-    speed from :func:`rcmodel.model.longdist.max_speed`. The paper's contact window
+    speed from :func:`rcmodel.model.paper.longdist.max_speed`. The paper's contact window
     (:data:`rcmodel.paper.CONTACT_DEG`) is what an unstated cut near 84 deg reproduces.
 
     Returns columns ``elbow_min_deg``, ``contact_start_deg``, ``contact_end_deg`` (first and last
@@ -80,7 +81,8 @@ def energy_vs_speed(setup: Setup, params: Params, speeds_m_s, *,
     Returns ``{"speed_m_s", "energy_needed_J", "energy_J": {rule: W(v)}, "v_max_m_s": {rule: v},
     "energy_at_v_max_J": {rule: E_n(v_max)}}``.
     """
-    from rcmodel.model import cycle, resistance
+    from rcmodel.model.body import resistance
+    from rcmodel.model.paper import cycle
 
     x, y = _m(shoulder_mm)
     speeds = np.asarray(speeds_m_s, float)
@@ -101,7 +103,7 @@ def sign_rule_table(setup: Setup, params: Params, *, shoulder_mm=paper.LONG_FINE
     of W at v_max and the number of 1 deg steps doing work there."""
     import pandas as pd
 
-    from rcmodel.model import cycle
+    from rcmodel.model.paper import cycle
 
     x, y = _m(shoulder_mm)
     rows = []
@@ -133,7 +135,7 @@ def strength_curves(setup: Setup, *, q_rad=STRENGTH_Q_RAD, w_rad_s=STRENGTH_W_RA
     f(omega)}, "extra": {label: f(omega)}}``; ``extra`` holds the shoulder flexion velocity factor
     of the separable model for each shape of ``extra_shapes``.
     """
-    from rcmodel.model import strength
+    from rcmodel.model.body import strength
 
     a = setup.athlete
     model = strength.anderson(a.body_mass_kg, a.height_m, a.strength_scale)

@@ -1,7 +1,7 @@
 """The seat question (issue 13, item 8): is the cycle model's best shoulder inside the search box?
 
 For each athlete file, the paper model's and the push-recovery model's best shoulder in the same
-box (:data:`rcmodel.model.longdist.SEARCH_BOX_MM`, never moved), whether it lies on the box's edge,
+box (:data:`rcmodel.model.paper.longdist.SEARCH_BOX_MM`, never moved), whether it lies on the box's edge,
 and evidence about what drives it there: the pelvis the fixed trunk implies (pelvis = shoulder -
 L_torso (cos beta, sin beta)), whether the shoulder sits below the top of the wheel, and the cycle
 model's contact arc and recovery time at the optimum.
@@ -23,8 +23,10 @@ import pandas as pd
 
 from rcmodel import paper
 from rcmodel.inputs.config import ATHLETES_DIR, load
-from rcmodel.model import longdist, pushcruise, pushseat
-from rcmodel.model.longdist import SEARCH_BOX_MM
+from rcmodel.model.paper import longdist
+from rcmodel.model.paper.longdist import SEARCH_BOX_MM
+from rcmodel.model.push import cruise
+from rcmodel.model.push import seat as push_seat
 from rcmodel.studies import cycle_validation
 
 
@@ -69,7 +71,7 @@ def beyond_edge(setup, params, shoulder_mm, step_mm=50.0, box_mm=SEARCH_BOX_MM) 
     if "behind" in probes and "below" in probes:
         probes["behind_below"] = (x - step_mm, y - step_mm)
     pts = np.array(list(probes.values())) / 1000
-    v = pushseat.cruise_positions(setup, params, pts[:, 0], pts[:, 1])["v_mean_m_s"]
+    v = push_seat.cruise_positions(setup, params, pts[:, 0], pts[:, 1])["v_mean_m_s"]
     return {k: {"shoulder_mm": list(p), "v_mean_m_s": float(val)}
             for (k, p), val in zip(probes.items(), v, strict=True)}
 
@@ -78,22 +80,22 @@ def answer(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=True,
            seat_constraint="none") -> list[dict]:
     """One row per athlete: both models' best shoulder, edge flags and evidence (JSON-ready).
 
-    ``seat_constraint`` is the cycle model's switch (:func:`rcmodel.model.pushseat.allowed`).
+    ``seat_constraint`` is the cycle model's switch (:func:`rcmodel.model.push.seat.allowed`).
     """
     rows = []
     for path in paths or athlete_files():
         setup, p = load(path, params)
         paper_opt = longdist.optimise(setup, p, steps_mm=steps_mm, refine=refine).refined
         p = p.replace(seat_constraint=seat_constraint)
-        cyc = pushseat.optimise(setup, p, steps_mm=steps_mm, refine=refine)
+        cyc = push_seat.optimise(setup, p, steps_mm=steps_mm, refine=refine)
         x, y = (v / 1000 for v in cyc["shoulder_mm"])
-        at = pushcruise.cruise(setup, p, x, y).at()
+        at = cruise.cruise(setup, p, x, y).at()
         rows.append({
             "athlete": setup.name, "file": Path(path).name,
             "search_box_mm": {"x": list(SEARCH_BOX_MM["x"]), "y": list(SEARCH_BOX_MM["y"])},
             "paper_shoulder_mm": paper_opt["shoulder_mm"],
             "paper_v_max_m_s": paper_opt["v_max_m_s"],
-            "paper_at_box_edge": pushseat.at_edge(paper_opt["shoulder_mm"]),
+            "paper_at_box_edge": push_seat.at_edge(paper_opt["shoulder_mm"]),
             "cycle_shoulder_mm": cyc["shoulder_mm"], "cycle_v_mean_m_s": cyc["v_mean_m_s"],
             "cycle_at_box_edge": cyc["at_box_edge"],
             "cycle_on_seat_constraint": cyc["on_seat_constraint"],
@@ -132,7 +134,7 @@ def edge_scan(setup, params, shoulder_mm, *, offsets_mm=(0.0, 25.0, 50.0, 75.0, 
                                      "pelvis_behind_wheel_mm"])
     off = np.asarray(offsets_mm, float)
     pts = np.asarray(shoulder_mm, float)[None, :] + off[:, None] * d[None, :]
-    r = pushseat.cruise_positions(setup, params.replace(seat_constraint="none"),
+    r = push_seat.cruise_positions(setup, params.replace(seat_constraint="none"),
                                   pts[:, 0] / 1000, pts[:, 1] / 1000)
     ev = [evidence(setup, p) for p in pts]
     return pd.DataFrame({"offset_mm": off, "x_mm": pts[:, 0], "y_mm": pts[:, 1],
@@ -168,8 +170,8 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
     rows = []
     for t_min in values_s:
         p = params.replace(recovery_min_s=float(t_min), seat_constraint="none")
-        c = pushcruise.cruise(setup, p, x, y).at()
-        best = pushseat.optimise(setup, p, steps_mm=optimum_steps_mm, refine=False)
+        c = cruise.cruise(setup, p, x, y).at()
+        best = push_seat.optimise(setup, p, steps_mm=optimum_steps_mm, refine=False)
         rows.append({"recovery_min_s": float(t_min),
                      **{k: c[k] for k in ("push_frequency_hz", "relative_push_time",
                                           "contact_arc_deg", "v_mean_m_s", "recovery_time_s")},

@@ -13,7 +13,7 @@ import dataclasses
 import numpy as np
 
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import longdist
+from rcmodel.model.paper import longdist
 from rcmodel.studies.unknowns import get_value, value_range
 
 #: Parameters varied one at a time (dotted athlete-file fields, or ``velocity_scale``).
@@ -46,7 +46,7 @@ def outputs(setup: Setup, params: Params, *, sprint_model=True) -> dict:
     sx, sy = (v / 1000 for v in setup.seat.shoulder_mm)
     out = {"v_max_m_s": float(longdist.max_speed(setup, params, sx, sy).v_max_m_s)}
     if sprint_model:
-        from rcmodel.model import sprint
+        from rcmodel.model.paper import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
         out["t_100m_s"] = sprint.simulate(setup, params, px, py).t_s   # inf: no race
@@ -85,7 +85,7 @@ def one_at_a_time(setup: Setup | None = None, params: Params | None = None, *, s
 def monte_carlo_speed_curves(setup: Setup | None = None, params: Params | None = None, *, n=60,
                              seed=1, time_grid_s=None):
     """Speed against time for ``n`` draws of :data:`SPREADS`; returns (time_s, curves (n, t))."""
-    from rcmodel.model import sprint
+    from rcmodel.model.paper import sprint
 
     setup = setup if setup is not None else Setup.from_yaml()
     params = params if params is not None else Params.load()

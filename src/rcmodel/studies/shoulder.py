@@ -1,7 +1,7 @@
 """Where to put the shoulder: the long-distance optimum beside the paper's (the Fig. 3 page).
 
-The map and the coarse-to-fine search are :func:`rcmodel.model.longdist.speed_map` and
-:func:`rcmodel.model.longdist.optimise`; this module asks the page's questions of them: the
+The map and the coarse-to-fine search are :func:`rcmodel.model.paper.longdist.speed_map` and
+:func:`rcmodel.model.paper.longdist.optimise`; this module asks the page's questions of them: the
 speed at the paper's positions (:func:`at_paper_positions`), a cut along X with the contact arc
 (:func:`line_along_x`) and where the optimum goes under the variants of
 :mod:`rcmodel.studies.variants` and a wider box (:func:`optimum_under_variants`).
@@ -13,12 +13,13 @@ import numpy as np
 
 from rcmodel import paper
 from rcmodel.inputs.config import Params, Setup
-from rcmodel.model import kinematics, longdist
+from rcmodel.model.body import kinematics
+from rcmodel.model.paper import longdist
 from rcmodel.studies import variants
 
 #: The variants of :data:`rcmodel.studies.variants.VARIANTS` whose optimum the page shows.
 OPTIMUM_VARIANTS = ("literature", "literal arctan", "push sign rule", "elbow cut 84 deg")
-#: A wider search box [mm] than :data:`rcmodel.model.longdist.SEARCH_BOX_MM`.
+#: A wider search box [mm] than :data:`rcmodel.model.paper.longdist.SEARCH_BOX_MM`.
 WIDE_BOX_MM = {"x": (-400.0, 200.0), "y": (100.0, 500.0)}
 
 

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel import paper
-from rcmodel.model import cycle, kinematics, longdist, resistance, sprint
+from rcmodel.model.body import kinematics, resistance
+from rcmodel.model.paper import cycle, longdist, sprint
 
 #: The paper's optimal cruising speed (sec. 3.1), the default speed of the energy curves [m/s].
 PAPER_SPEED_M_S = paper.LONG_FINE_V_MAX_M_S
@@ -77,7 +78,7 @@ class PelvisGrid:
 
 def pelvis_grid(setup, params, *, x_mm=PELVIS_X_MM, y_mm=paper.SPRINT_START_PELVIS_MM[1],
                 distance_m=paper.RACE_DISTANCE_M, torso_rule=None) -> PelvisGrid:
-    """Run :func:`rcmodel.model.sprint.simulate` at pelvis (each x_mm, each y_mm) [mm] (broadcast)."""
+    """Run :func:`rcmodel.model.paper.sprint.simulate` at pelvis (each x_mm, each y_mm) [mm] (broadcast)."""
     xs, ys = np.broadcast_arrays(np.asarray(x_mm, float).ravel(), np.asarray(y_mm, float).ravel())
     ts, vs, tr, vm, msg = [], [], [], [], []
     rule = torso_rule or params.torso_rule

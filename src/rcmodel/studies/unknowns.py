@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from rcmodel.inputs import fields
 from rcmodel.inputs.config import VELOCITY_SCALE_RANGE, Params, Setup, field_range
-from rcmodel.model.resistance import drag_area
+from rcmodel.model.body.resistance import drag_area
 
 
 def get_value(setup: Setup, params: Params, name: str) -> float:

@@ -12,7 +12,8 @@ import pandas as pd
 
 from rcmodel.inputs.config import Params, Setup
 from rcmodel.inputs.reference import REFERENCE_DIR, race_data
-from rcmodel.model import kinematics, longdist, resistance
+from rcmodel.model.body import kinematics, resistance
+from rcmodel.model.paper import longdist
 
 
 def push_kinematics() -> pd.DataFrame:
@@ -58,7 +59,7 @@ def table(setup: Setup | None = None, params: Params | None = None, *, sprint_mo
                      "model": cruise["v_max_m_s"], "measured": mean, "measured_low": np.nan,
                      "measured_high": np.nan, "unit": "m/s", "source": r["source"]})
     if sprint_model:
-        from rcmodel.model import sprint
+        from rcmodel.model.paper import sprint
 
         px, py = (v / 1000 for v in setup.seat.pelvis_mm)
         seat = {"t_100m_s": sprint.simulate(setup, params, px, py).t_s}   # inf: no race

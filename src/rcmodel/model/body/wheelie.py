@@ -27,7 +27,7 @@ moment (zero at rest), and the spin-up of the rear wheels, whose angular momentu
 speed and adds I_w a / R_wheel to m a h (for two racing wheels of ~0.065 kg m^2 each, an
 unverified figure, that is ~0.37 a N m against m a h ~ 21 a N m, i.e. h raised by ~5 mm).
 
-The accelerations come from the sprint model (:mod:`rcmodel.model.sprint`): ``acceleration_m_s2`` is
+The accelerations come from the sprint model (:mod:`rcmodel.model.paper.sprint`): ``acceleration_m_s2`` is
 each cycle's mean, (W - E_n) / (m pi D_wheel), the quantity checked here. Within a push the force
 is concentrated on the contact phase, so the instantaneous peak is larger than the cycle mean; the
 sprint table's ``peak_acceleration_m_s2`` (the largest 1 deg step's force) shows it, but at rest
@@ -108,5 +108,5 @@ def check(setup, acceleration_m_s2) -> WheelieCheck:
 
 
 def check_race(setup, result) -> WheelieCheck:
-    """:func:`check` on a :class:`rcmodel.model.sprint.SprintResult` (its table's accelerations)."""
+    """:func:`check` on a :class:`rcmodel.model.paper.sprint.SprintResult` (its table's accelerations)."""
     return check(setup, result.table["acceleration_m_s2"])

@@ -1,7 +1,7 @@
 """The chair coasting against its resistance, M dv/dt = -(f0 + f2 v^2): closed forms.
 
-The recovery phase of the push-recovery model (:mod:`rcmodel.model.pushcycle`): the hands are
-off the rims and only the rolling and air resistance (:mod:`rcmodel.model.resistance`,
+The recovery phase of the push-recovery model (:mod:`rcmodel.model.push.stroke`): the hands are
+off the rims and only the rolling and air resistance (:mod:`rcmodel.model.body.resistance`,
 F_res = f0 + f2 v^2) act on the effective mass M.
 """
 

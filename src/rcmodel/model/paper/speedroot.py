@@ -1,6 +1,6 @@
 """The long-distance root W(v) = E_n(v) over many shoulder positions: lean terms, one solver.
 
-Every caller of :func:`rcmodel.model.longdist.max_speed` (command line, book, widgets, sweep,
+Every caller of :func:`rcmodel.model.paper.longdist.max_speed` (command line, book, widgets, sweep,
 studies) comes here for separable torque models. The root needs, per position and per joint step
 i (shoulder and elbow, 360 alpha steps each), only the four coefficients of
 
@@ -9,9 +9,9 @@ i (shoulder and elbow, 360 alpha steps each), only the four coefficients of
 
 with A = T_iso g(q) |dq/d alpha| Delta alpha, B = b s, C = c s, K = A s (b - c), s the joint speed
 per unit chair speed [rad/s per m/s] and (b, c) the velocity factor of the actuator in use (see
-:mod:`rcmodel.model.cycle` for the sign rules; paper sec. 2.1). :func:`rows` builds them straight
+:mod:`rcmodel.model.paper.cycle` for the sign rules; paper sec. 2.1). :func:`rows` builds them straight
 from the Annex kinematics into one ``(P, 2, n)`` block per chunk of positions, without the traces
-that :class:`rcmodel.model.cycle.CycleTerms` keeps for figures; they equal ``CycleTerms``' to
+that :class:`rcmodel.model.paper.cycle.CycleTerms` keeps for figures; they equal ``CycleTerms``' to
 rounding (tested).
 
 :func:`solve` is a safeguarded Newton iteration on g(v) = W(v) - E_n(v), E_n = e0 + e2 v^2, inside
@@ -27,8 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rcmodel.model import cycle, kinematics, strength
-from rcmodel.model.kinematics import STEP_RAD
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.kinematics import STEP_RAD
+from rcmodel.model.paper import cycle
 
 #: Inputs with at least this many positions are solved with float32 terms (maps); smaller ones
 #: (single positions, lines, searches' fine steps) in float64.
@@ -64,10 +65,10 @@ def rows(setup, params, shoulder_x_m, shoulder_y_m, *, model, dtype=np.float32,
          beta_rad=None) -> Rows:
     """:class:`Rows` of the shoulder positions (1-D arrays [m]) of an athlete and parameter set.
 
-    ``model`` is the (separable) torque model, :func:`rcmodel.model.strength.for_setup`;
+    ``model`` is the (separable) torque model, :func:`rcmodel.model.body.strength.for_setup`;
     ``beta_rad`` the torso angle, scalar or one per position (default: the seat's), as in
     :func:`lean_kinematics`. The sprint's torso search packs these rows too
-    (:class:`rcmodel.model.torso_search.CycleRows`).
+    (:class:`rcmodel.model.paper.torso_search.CycleRows`).
     """
     kin = lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, dtype=dtype,
                           beta_rad=beta_rad)
@@ -76,7 +77,7 @@ def rows(setup, params, shoulder_x_m, shoulder_y_m, *, model, dtype=np.float32,
 
 @dataclass(frozen=True)
 class LeanKinematics:
-    """The part of :class:`rcmodel.model.kinematics.ArmKinematics` the solver uses, ``(P, n)``."""
+    """The part of :class:`rcmodel.model.body.kinematics.ArmKinematics` the solver uses, ``(P, n)``."""
 
     delta: np.ndarray
     gamma: np.ndarray
@@ -91,9 +92,9 @@ def lean_kinematics(setup, params, shoulder_x_m, shoulder_y_m, *, dtype=np.float
 
     ``beta_rad``: the torso angle [rad], a scalar or one per position (the sprint's rows); the
     seat's ``torso_deg`` by default. A position whose torso angle is outside ``limits.torso_deg``
-    reaches nothing, as in :func:`rcmodel.model.kinematics.arm`.
+    reaches nothing, as in :func:`rcmodel.model.body.kinematics.arm`.
 
-    The formulas of :func:`rcmodel.model.kinematics.arm` (same names), evaluated in place and
+    The formulas of :func:`rcmodel.model.body.kinematics.arm` (same names), evaluated in place and
     only for what :func:`rows_from_kinematics` reads (equal to ``arm`` to rounding, tested):
     with D, inc the shoulder's distance and direction and nu = alpha + pi/2 - inc,
 
@@ -197,7 +198,7 @@ def rows_from_kinematics(kin, model, params, *, wheel_radius_m) -> Rows:
     """:class:`Rows` from the kinematics of P positions (arrays ``(P, n)``) and a torque model.
 
     ``params`` supplies ``sign_rule``, ``push_direction``, ``velocity_scale`` and ``energy_per``
-    (the meanings of :mod:`rcmodel.model.cycle` and :mod:`rcmodel.model.longdist`).
+    (the meanings of :mod:`rcmodel.model.paper.cycle` and :mod:`rcmodel.model.paper.longdist`).
     """
     if not model.separable:
         raise ValueError(f"torque model {model.name!r} is not separable: use cycle.terms")
@@ -253,7 +254,7 @@ def work(r: Rows, v_m_s):
 
 
 def work_and_slope(r: Rows, v_m_s, *, slope=True, balanced=False):
-    """(W(v), dW/dv) per row in one pass (:func:`rcmodel.model.cycle.rational_work_and_slope`).
+    """(W(v), dW/dv) per row in one pass (:func:`rcmodel.model.paper.cycle.rational_work_and_slope`).
 
     ``balanced`` multiplies both by ``r.balance`` (the side of the energy balance the solver uses).
     """

@@ -1,8 +1,8 @@
-"""Seat maps and the best shoulder of the push-recovery model (:mod:`rcmodel.model.pushcruise`).
+"""Seat maps and the best shoulder of the push-recovery model (:mod:`rcmodel.model.push.cruise`).
 
 The same search as the paper model's (:func:`rcmodel.model.search.coarse_to_fine`: a 20 mm grid,
 a 2 mm grid around its best, Nelder-Mead), inside the same box
-(:data:`rcmodel.model.longdist.SEARCH_BOX_MM`), on the cruising cycle's mean speed.
+(:data:`rcmodel.model.search.SHOULDER_BOX_MM`), on the cruising cycle's mean speed.
 """
 
 from __future__ import annotations
@@ -12,10 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.chunks import map_chunks
-from rcmodel.model import kinematics, pushcruise, pushcycle, search
-from rcmodel.model.longdist import SEARCH_BOX_MM
+from rcmodel.model import search
+from rcmodel.model.body import kinematics
+from rcmodel.model.push import cruise, stroke
 
-#: Map columns besides the positions (fields of :class:`rcmodel.model.pushcruise.Cruise`).
+#: Map columns besides the positions (fields of :class:`rcmodel.model.push.cruise.Cruise`).
 MAP_FIELDS = ("v_mean_m_s", "push_frequency_hz", "relative_push_time", "contact_arc_deg",
               "catch_deg", "release_deg", "speed_min_m_s", "speed_max_m_s",
               "peak_shoulder_speed_deg_s", "peak_elbow_speed_deg_s", "force_effectiveness",
@@ -23,7 +24,7 @@ MAP_FIELDS = ("v_mean_m_s", "push_frequency_hz", "relative_push_time", "contact_
 
 
 def cruise_positions(setup, params, shoulder_x_m, shoulder_y_m, *, chunk=48, workers=None):
-    """:class:`rcmodel.model.pushcruise.Cruise` fields at many positions, as a dict of arrays
+    """:class:`rcmodel.model.push.cruise.Cruise` fields at many positions, as a dict of arrays
     (positions' shape), computed in chunks on threads; 0 with reason ``seat`` where the seat
     constraint forbids the position (:func:`allowed`).
 
@@ -34,11 +35,11 @@ def cruise_positions(setup, params, shoulder_x_m, shoulder_y_m, *, chunk=48, wor
     shape = xs.shape
     order = np.argsort(window_nodes(setup, params, xs, ys), kind="stable")
     fx, fy = xs.reshape(-1)[order], ys.reshape(-1)[order]
-    model = pushcycle._torque_model(setup, params)
+    model = stroke.arm_torque_model(setup, params)
 
     def block(sl):
-        t = pushcycle.terms(setup, params, fx[sl], fy[sl], torque_model=model)
-        r = pushcruise.solve_terms(t)
+        t = stroke.terms(setup, params, fx[sl], fy[sl], torque_model=model)
+        r = cruise.solve_terms(t)
         out = {k: np.asarray(getattr(r, k)).reshape(-1) for k in MAP_FIELDS}
         out["reason"] = np.asarray(r.reason).reshape(-1)
         bad = ~allowed(setup, params, fy[sl])
@@ -62,9 +63,9 @@ def window_nodes(setup, params, shoulder_x_m, shoulder_y_m):
     from the kinematics at the nodes only (cheap: maps sort their positions by it)."""
     xs, ys = np.broadcast_arrays(np.asarray(shoulder_x_m, float), np.asarray(shoulder_y_m, float))
     kin = kinematics.for_setup(setup, xs.reshape(-1), ys.reshape(-1), inc_form=params.inc_form,
-                               alpha_rad=pushcycle.FINE_ALPHA_RAD[::2],
+                               alpha_rad=stroke.FINE_ALPHA_RAD[::2],
                                shoulder_x=getattr(params, "shoulder_x", "forward"))
-    return pushcycle._longest_window(kin.reachable)[1].astype(int)
+    return stroke.longest_window(kin.reachable)[1].astype(int)
 
 
 def allowed(setup, params, shoulder_y_m):
@@ -117,14 +118,14 @@ def cruise_map(setup, params, x_mm, y_mm) -> CruiseMap:
                      values=cruise_positions(setup, params, xx / 1000, yy / 1000))
 
 
-def at_edge(point_mm, box_mm=SEARCH_BOX_MM, tol_mm=1e-6) -> bool:
+def at_edge(point_mm, box_mm=search.SHOULDER_BOX_MM, tol_mm=1e-6) -> bool:
     """True when a point lies on the edge of the search box."""
     x, y = point_mm
     return bool(min(abs(x - box_mm["x"][0]), abs(x - box_mm["x"][1]),
                     abs(y - box_mm["y"][0]), abs(y - box_mm["y"][1])) <= tol_mm)
 
 
-def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
+def optimise(setup, params, *, x_mm=search.SHOULDER_BOX_MM["x"], y_mm=search.SHOULDER_BOX_MM["y"],
              steps_mm=(20.0, 2.0), refine=True) -> dict:
     """Best shoulder for the cycle model's mean speed: ``{shoulder_mm, v_mean_m_s, at_box_edge,
     on_seat_constraint, coarse, fine, refined, search_box_mm}``.

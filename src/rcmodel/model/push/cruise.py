@@ -1,10 +1,10 @@
 """The cruising cycle of the push-recovery model: periodic, with the highest mean speed.
 
-The catch and release come from :func:`rcmodel.model.pushcycle.choose_contact` (the constant-speed
+The catch and release come from :func:`rcmodel.model.push.stroke.choose_contact` (the constant-speed
 energy balance); the periodic cycle (speed at the end of the recovery = speed at the catch) is then
-solved with the push dynamics (:func:`rcmodel.model.pushcycle.push`) and the closed-form coasting
-recovery (:func:`rcmodel.model.pushcycle.coast`), by secant on the catch speed. See
-:mod:`rcmodel.model.pushcycle` for the equations, the sources and the flagged assumptions.
+solved with the push dynamics (:func:`rcmodel.model.push.stroke.push`) and the closed-form coasting
+recovery (:func:`rcmodel.model.push.stroke.coast`), by secant on the catch speed. See
+:mod:`rcmodel.model.push.stroke` for the equations, the sources and the flagged assumptions.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.errors import InputError
-from rcmodel.model.pushcycle import (
+from rcmodel.model.push.stroke import (
     H_RAD,
     PushTerms,
     _segment,

@@ -14,8 +14,8 @@ Energy (ARCHITECTURE.md, book methods page): the speed is constant within a cycl
 .. math:: \\tfrac12 m v_{k+1}^2 = \\tfrac12 m v_k^2 + W(v_k) - E_n(v_k),\\qquad v_0 = 0,
 
 with m = ``setup.total_mass_kg`` (athlete + chair), W the energy one push cycle gives at the speed
-(:mod:`rcmodel.model.cycle`) and E_n(v) = (F_rr + F_a) pi D_wheel (:mod:`rcmodel.model.resistance`). Summed
-over the cycles, sum_k (W_k - E_n,k) = 1/2 m v_N^2 exactly.
+(:mod:`rcmodel.model.paper.cycle`) and E_n(v) = (F_rr + F_a) pi D_wheel
+(:mod:`rcmodel.model.body.resistance`). Summed over the cycles, sum_k (W_k - E_n,k) = 1/2 m v_N^2 exactly.
 
 Start rule (``params.start_rule``; the paper gives only "speed constant during one cycle"):
 
@@ -71,7 +71,7 @@ rolling resistance, or where the chair stops later, gives reason ``no_reach``, `
 with that ``reason`` and a one-line ``message``. These are model outcomes, not input errors.
 
 The torso search itself (which beta each cycle takes, exactly and fast) lives in
-:mod:`rcmodel.model.torso_search`.
+:mod:`rcmodel.model.paper.torso_search`.
 """
 
 from __future__ import annotations
@@ -84,14 +84,16 @@ import numpy as np
 from rcmodel import chunks, errors
 from rcmodel.errors import InputError
 from rcmodel.inputs import choices
-from rcmodel.model import cycle, kinematics, search, speedroot, strength
-from rcmodel.model.kinematics import STEP_RAD
-from rcmodel.model.resistance import cycle_distance_m, energy_needed_coefficients
-from rcmodel.model.torso_search import BestTorsoPerCycle, BestTorsoPerStep, CycleRows
+from rcmodel.model import search
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.kinematics import STEP_RAD
+from rcmodel.model.body.resistance import cycle_distance_m, energy_needed_coefficients
+from rcmodel.model.paper import cycle, speedroot
+from rcmodel.model.paper.torso_search import BestTorsoPerCycle, BestTorsoPerStep, CycleRows
+from rcmodel.model.race import MAX_DISTANCE_M, check_distance, time_key, torso_grid_deg  # noqa: F401
 
 #: Reason codes of :class:`SprintMap` and :class:`SprintResult` (:data:`rcmodel.errors.REASONS`).
 REASONS = errors.REASONS
-MAX_DISTANCE_M = 10000.0
 #: Pelvis positions per kinematics sub-block (short arrays stay in cache).
 TERMS_BLOCK = 8
 
@@ -101,25 +103,12 @@ TERMS_BLOCK = 8
 #: note WPA's 50 cm chair-body limit, literature.md sec. 6, is 150 mm above a 350 mm axle, so the
 #: paper's Y = 386 mm is a high seat). With the literature parameters the times keep falling
 #: beyond X = 500 mm (the shoulder then ends behind the axle); ``Optimum.at_edge`` says so.
-SEARCH_BOX_MM = {"x": (0.0, 500.0), "y": (0.0, 500.0)}
-
-
-def torso_grid_deg(setup) -> np.ndarray:
-    """The 1 deg beta grid inside ``limits.torso_deg``: lo, lo + 1, ... <= hi [deg]."""
-    lo, hi = setup.limits.torso_deg
-    return lo + np.arange(int(math.floor(hi - lo + 1e-9)) + 1, dtype=float)
+SEARCH_BOX_MM = search.SPRINT_BOX_MM
 
 
 def cycle_count(distance_m: float, cycle_m: float) -> int:
     """Cycles started before the finish, ceil(L / d) (at least 1)."""
     return max(1, int(math.ceil(distance_m / cycle_m - 1e-9)))
-
-
-def _check_distance(distance_m) -> float:
-    d = float(distance_m)
-    if not (math.isfinite(d) and 0 < d <= MAX_DISTANCE_M):
-        raise InputError(f"distance_m = {distance_m!r}: allowed range >0 to {MAX_DISTANCE_M:g} m")
-    return d
 
 
 def _rules(params, torso_rule, start_rule):
@@ -149,8 +138,8 @@ def _race(setup, params, px, py, n_cycles, *, torso_rule, dtype, model, sub=TERM
           lean=False) -> _Race:
     """The race of each pelvis position, cycle by cycle, with the best torso angle per cycle.
 
-    ``lean``: build the packed rows straight from :func:`rcmodel.model.speedroot.rows` (maps:
-    times only) instead of :func:`rcmodel.model.cycle.terms`, whose traces a single race's step
+    ``lean``: build the packed rows straight from :func:`rcmodel.model.paper.speedroot.rows` (maps:
+    times only) instead of :func:`rcmodel.model.paper.cycle.terms`, whose traces a single race's step
     energies read (``rows.steps``). Only where the rows are packed (separable model, not the
     ``step`` rule).
     """
@@ -274,7 +263,7 @@ def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, to
     chunk, workers : int
         Pelvis positions per block and threads (NumPy releases the GIL); defaults use every core.
     """
-    distance_m = _check_distance(distance_m)
+    distance_m = check_distance(distance_m)
     torso, start = _rules(params, torso_rule, start_rule)
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
     shape = xs.shape
@@ -303,10 +292,6 @@ def simulate_many(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, to
 # --------------------------------------------------------------------------------------------
 # One position
 # --------------------------------------------------------------------------------------------
-
-def time_key(distance_m: float) -> str:
-    """JSON key of the race time: ``t_100m_s`` for 100 m (CLI contract), ``t_{L}m_s`` otherwise."""
-    return f"t_{distance_m:g}m_s".replace(".", "p")
 
 
 @dataclass(frozen=True)
@@ -420,7 +405,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     """
     import pandas as pd
 
-    distance_m = _check_distance(distance_m)
+    distance_m = check_distance(distance_m)
     torso, start = _rules(params, torso_rule, start_rule)
     if pelvis_x_m is None or pelvis_y_m is None:
         pelvis_x_m, pelvis_y_m = (c / 1000.0 for c in setup.seat.pelvis_mm)
@@ -511,7 +496,7 @@ def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],
     the refinement and the reported times in float64. ``at_edge`` says whether the best lies on
     the box's boundary (then the unconstrained optimum is outside it).
     """
-    distance_m = _check_distance(distance_m)
+    distance_m = check_distance(distance_m)
     for name, (a, b) in (("x_mm", x_mm), ("y_mm", y_mm)):
         if not a < b:
             raise InputError(f"{name} = {a:g} {b:g}: needs a < b")

@@ -1,16 +1,16 @@
 """Sprint with the push-recovery model: from rest, push after push, with the continuous dynamics.
 
-The race model of :mod:`rcmodel.model.sprint` (the paper's: one constant speed per wheel
-revolution) redone with the dynamics of :mod:`rcmodel.model.pushcycle`: while the hands are on
+The race model of :mod:`rcmodel.model.paper.sprint` (the paper's: one constant speed per wheel
+revolution) redone with the dynamics of :mod:`rcmodel.model.push.stroke`: while the hands are on
 the rims
 
 .. math:: M \\frac{dv}{dt} = n_{arms} F_t(\\alpha, v) \\frac{R_{rim}}{R_{wheel}} - F_{res}(v),
 
-(:func:`rcmodel.model.pushcycle.push`), then the hands travel back off the rim for the recovery
-time of :func:`rcmodel.model.pushcycle.recovery_time_s` while the chair coasts,
-M dv/dt = -F_res(v) (:func:`rcmodel.model.pushcycle.coast`, closed form). The trunk follows the
+(:func:`rcmodel.model.push.stroke.push`), then the hands travel back off the rim for the recovery
+time of :func:`rcmodel.model.push.stroke.recovery_time_s` while the chair coasts,
+M dv/dt = -F_res(v) (:func:`rcmodel.model.push.stroke.coast`, closed form). The trunk follows the
 paper model's torso rules: the shoulder follows the pelvis and the torso angle beta (Annex,
-:func:`rcmodel.model.kinematics.shoulder_from_pelvis`), and
+:func:`rcmodel.model.body.kinematics.shoulder_from_pelvis`), and
 
 ``cycle`` (default)
     one beta per push, from the 1 deg grid of ``limits.torso_deg``, re-set between pushes (the
@@ -43,7 +43,7 @@ optimum and does not apply to a race from rest.
 The trace has every fine point of the push (0.5 deg of rim) and at least
 :data:`RECOVERY_SAMPLES` points of each recovery, at least :data:`MIN_CYCLE_SAMPLES` per cycle; the
 finish is found inside the push (v^2 linear in distance between fine points) or the coast (closed
-form, :func:`rcmodel.model.pushcycle.coast_time`). The race loop is bounded by
+form, :func:`rcmodel.model.push.stroke.coast_time`). The race loop is bounded by
 :data:`MAX_PUSHES`.
 
 A pelvis where the hand cannot hold the rim at any torso angle, where the first push cannot beat
@@ -59,7 +59,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.errors import REASONS, InputError
-from rcmodel.model import kinematics, pushcycle, search, sprint
+from rcmodel.model import race, search
+from rcmodel.model.body import kinematics
+from rcmodel.model.push import stroke
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
 #: at least :data:`MIN_CYCLE_SAMPLES` per cycle (push and recovery).
@@ -69,7 +71,7 @@ MIN_CYCLE_SAMPLES = 20
 MAX_PUSHES = 20000
 #: The race distances reported when the race is long enough [m].
 REPORTED_M = (100.0, 200.0, 400.0)
-#: Relative tolerance of each push's fixed-point iteration (:func:`rcmodel.model.pushcycle.push`).
+#: Relative tolerance of each push's fixed-point iteration (:func:`rcmodel.model.push.stroke.push`).
 PUSH_TOL = 1e-7
 TORSO_RULES = ("cycle", "fixed")
 #: Catch and release grid step of the coarse decision [nodes = deg].
@@ -86,7 +88,7 @@ PAIR_WINDOW = 2
 def _betas_deg(setup, torso_rule):
     if torso_rule == "fixed":
         return np.array([float(setup.seat.torso_deg)])
-    return sprint.torso_grid_deg(setup)
+    return race.torso_grid_deg(setup)
 
 
 def _torso_rule(params, torso_rule):
@@ -103,18 +105,18 @@ class _Decisions:
 
     ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
     :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
-    (:func:`rcmodel.model.pushcycle.choose_contact`'s pair grids). The recovery times of every
+    (:func:`rcmodel.model.push.stroke.choose_contact`'s pair grids). The recovery times of every
     grid pair are speed-independent and computed once. Each call scores the torso rows within
     +-:data:`BETA_WINDOW` of a position's previous best (all rows at the first call, every
     :data:`FULL_EVERY` calls, and again with all rows for a position whose best lands on the edge
     of its window), so that the search costs a few rows per position.
     """
 
-    def __init__(self, t: pushcycle.PushTerms, n_pos: int, n_beta: int):
+    def __init__(self, t: stroke.PushTerms, n_pos: int, n_beta: int):
         self.t, self.P, self.B = t, n_pos, n_beta
         self.W = min(2 * BETA_WINDOW + 1, n_beta)
-        self.c_i, self.r_i, self.ok = pushcycle._pairs(t.n_nodes, COARSE_NODES)
-        self.trec = pushcycle._pair_recovery(t, self.c_i, self.r_i)
+        self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
+        self.trec = stroke.pair_recovery(t, self.c_i, self.r_i)
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -124,7 +126,7 @@ class _Decisions:
         c = self.t.c
         rr = np.arange(len(rows))[:, None]
         work = c.arms * (cum[rr, r_i] - cum[rr, c_i])
-        dist = c.wheel_radius_m * (r_i - c_i) * pushcycle.H_RAD
+        dist = c.wheel_radius_m * (r_i - c_i) * stroke.H_RAD
         vv = v[:, None]
         f = c.f0_N + c.f2_N_s2_m2 * vv * vv
         gain = work - f * (dist + vv * trec)
@@ -144,7 +146,7 @@ class _Decisions:
         beta = lo[:, None] + np.arange(W)[None, :]                     # (m, W)
         rows = (pos[:, None] * B + beta).reshape(-1)
         vr = np.repeat(v, W)
-        cum = pushcycle._cumulative_work(self.t.rows(rows), vr)
+        cum = stroke.cumulative_work(self.t.rows(rows), vr)
         if full:
             q = np.broadcast_to(np.arange(self.c_i.shape[1]), (rows.size, self.c_i.shape[1]))
         else:
@@ -185,8 +187,8 @@ class _Decisions:
         c0, r0 = self.c_i[rows, q], self.r_i[rows, q]
         # +-1 coarse step around the best pair, at 1 node
         sub = self.t.rows(rows)
-        c_i, r_i, ok = pushcycle._pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
-        trec = pushcycle._pair_recovery(sub, c_i, r_i)
+        c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
+        trec = stroke.pair_recovery(sub, c_i, r_i)
         s = self._score(rows, v, cum, c_i, r_i, ok, trec)
         j = np.argmax(s, 1)
         m = np.arange(len(pos))
@@ -274,7 +276,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
     b_rad = np.deg2rad(betas)
     sx, sy = kinematics.shoulder_from_pelvis(px[:, None], py[:, None], b_rad[None, :],
                                              setup.athlete.torso_length_m)
-    t = pushcycle.terms(setup, params, sx.reshape(-1), sy.reshape(-1),
+    t = stroke.terms(setup, params, sx.reshape(-1), sy.reshape(-1),
                         beta_rad=np.broadcast_to(b_rad, sx.shape).reshape(-1))
     c = t.c
     kw = {"mass_kg": c.mass_kg, "f0_N": c.f0_N, "f2_N_s2_m2": c.f2_N_s2_m2}
@@ -308,7 +310,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                 d = prev[p][:J]
                 guess[i, :d.size] += d
                 guess[i, d.size:] += d[-1]
-        tr = pushcycle.push(t, pos * B + beta, ci, n, v[pos], v_guess=guess, tol_m_s=PUSH_TOL)
+        tr = stroke.push(t, pos * B + beta, ci, n, v[pos], v_guess=guess, tol_m_s=PUSH_TOL)
         m = np.arange(pos.size)
         last = 2 * n
         v_rel = tr.speed_m_s[m, last]
@@ -323,14 +325,14 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
         weak = rest & ~(v_rel > 0)
         reason[pos[weak]] = "too_weak"
         alive[pos[weak]] = False
-        theta = n * pushcycle.H_RAD
+        theta = n * stroke.H_RAD
         q_rel = t.q[pos * B + beta, 2 * (ci + n)]
         q_cat = t.q[pos * B + beta, 2 * ci]
         if c.recovery_rule == "revolution":
-            t_rec = pushcycle.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
+            t_rec = stroke.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
         else:
-            t_rec = pushcycle.recovery_time_s(q_rel, q_cat, c)
-        v_end, d_rec = pushcycle.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
+            t_rec = stroke.recovery_time_s(q_rel, q_cat, c)
+        v_end, d_rec = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
         d_push = c.wheel_radius_m * theta
         n_push[pos] += 1
         if keep_trace:
@@ -358,8 +360,8 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                 reason[p], alive[p] = "stalled", False
                 continue
             if xs[-1] + d_rec[i] >= L:                         # the line inside the recovery
-                tau = float(pushcycle.coast_time(v_rel[i], L - xs[-1], **kw))
-                vf = float(pushcycle.coast(v_rel[i], tau, **kw)[0])
+                tau = float(stroke.coast_time(v_rel[i], L - xs[-1], **kw))
+                vf = float(stroke.coast(v_rel[i], tau, **kw)[0])
                 t_fin[p], v_fin[p], alive[p] = ts[-1] + tau, vf, False
                 t_rec_i = tau
             else:
@@ -367,7 +369,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
             if keep_trace:
                 n_rec = max(RECOVERY_SAMPLES, MIN_CYCLE_SAMPLES - (j - 1))
                 tau = np.linspace(0.0, t_rec_i, n_rec + 1)[1:]
-                vr, xr = pushcycle.coast(v_rel[i], tau, **kw)
+                vr, xr = stroke.coast(v_rel[i], tau, **kw)
                 xr = np.minimum(xs[-1] + xr, L) if not alive[p] else xs[-1] + xr
                 trace.append((np.concatenate([ts[1:], ts[-1] + tau]), np.concatenate([xs[1:], xr]),
                               np.concatenate([vs[1:], vr]),
@@ -386,7 +388,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
     c = t.c
     a_c, a_r = t.alpha_deg[row, 2 * ci], t.alpha_deg[row, 2 * (ci + n)]
-    work = c.arms * pushcycle.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
+    work = c.arms * stroke.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
     return {"push": k + 1, "t_catch_s": t0, "distance_catch_m": x0, "v_catch_m_s": v0,
             "v_release_m_s": float(v_rel), "v_mean_m_s": float(dist / (t_push + t_rec)),
             "catch_alpha_deg": float(a_c), "release_alpha_deg": float(a_r),
@@ -409,7 +411,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     """
     import pandas as pd
 
-    L = sprint._check_distance(distance_m)
+    L = race.check_distance(distance_m)
     rule = _torso_rule(params, torso_rule)
     if pelvis_x_m is None or pelvis_y_m is None:
         pelvis_x_m, pelvis_y_m = (v / 1000.0 for v in setup.seat.pelvis_mm)
@@ -438,9 +440,9 @@ def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
     out = {"pelvis_mm": [round(pelvis_mm[0], 6), round(pelvis_mm[1], 6)], "distance_m": L}
     for d in REPORTED_M:
         if d < L:
-            out[sprint.time_key(d)] = float(np.interp(d, x, t))
+            out[race.time_key(d)] = float(np.interp(d, x, t))
     last = pushes.iloc[-2] if len(pushes) > 1 else pushes.iloc[-1]   # the last complete cycle
-    out.update({sprint.time_key(L): t_fin, "t_s": t_fin, "v_end_m_s": float(v[-1]),
+    out.update({race.time_key(L): t_fin, "t_s": t_fin, "v_end_m_s": float(v[-1]),
                 "v_finish_m_s": float(v[-1]), "v_max_m_s": float(v.max()),
                 "cycles": int(len(pushes)), "push_frequency_hz": len(pushes) / t_fin,
                 "push_frequency_last_hz": float(last["push_frequency_hz"]),
@@ -461,25 +463,25 @@ def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_
 
     All positions race in lockstep (one batched decision and one batched push per pass).
     """
-    L = sprint._check_distance(distance_m)
+    L = race.check_distance(distance_m)
     rule = _torso_rule(params, torso_rule)
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
     r = _race(setup, params, xs.reshape(-1), ys.reshape(-1), L, rule)
     return r.t_s.reshape(xs.shape)
 
 
-def optimise(setup, params, *, x_mm=sprint.SEARCH_BOX_MM["x"], y_mm=sprint.SEARCH_BOX_MM["y"],
+def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRINT_BOX_MM["y"],
              steps_mm=None, distance_m=100.0, refine=False, torso_rule=None) -> dict:
     """Best pelvis for the shortest race: the paper model's box, coarse to fine.
 
-    The box is the paper sprint model's (:data:`rcmodel.model.sprint.SEARCH_BOX_MM`); the
+    The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
     pushes). Returns ``{"pelvis_mm", "t_100m_s" (or the distance's key), "t_s", "at_box_edge",
     "coarse", "fine", "search_box_mm"}``.
     """
-    sprint._check_distance(distance_m)
+    race.check_distance(distance_m)
     steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
-    key = sprint.time_key(distance_m)
+    key = race.time_key(distance_m)
 
     def objective(xx_mm, yy_mm):
         return race_time(setup, params, xx_mm / 1000, yy_mm / 1000, distance_m,
@@ -504,8 +506,8 @@ def optimise(setup, params, *, x_mm=sprint.SEARCH_BOX_MM["x"], y_mm=sprint.SEARC
 def force_at(setup, params, shoulder, beta_rad, alpha_rad, v_m_s, model):
     """One arm's best admissible tangential force [N] at one hand angle, computed from scratch
     (Annex kinematics at that alpha, F = J^-T tau, the contact rule of
-    :func:`rcmodel.model.pushcycle.force`): the reference's right-hand side."""
-    from rcmodel.model import handforce
+    :func:`rcmodel.model.push.stroke.force`): the reference's right-hand side."""
+    from rcmodel.model.body import handforce
 
     kin = kinematics.for_setup(setup, np.array([shoulder[0]]), np.array([shoulder[1]]),
                                beta_rad=np.array([beta_rad]), inc_form=params.inc_form,
@@ -516,13 +518,13 @@ def force_at(setup, params, shoulder, beta_rad, alpha_rad, v_m_s, model):
     q = np.stack([kin.delta, np.pi - kin.gamma], -1)
     iso = np.stack([np.stack([model.torque(2 * j + d, q[..., j], 0.0) for d in (0, 1)], -1)
                     for j in (0, 1)], -2)
-    base = pushcycle.terms(setup, params, shoulder[0], shoulder[1], beta_rad=beta_rad,
+    base = stroke.terms(setup, params, shoulder[0], shoulder[1], beta_rad=beta_rad,
                            torque_model=model)
     import dataclasses
 
     one = dataclasses.replace(base, shape=(1,), n_nodes=np.array([1]), alpha_deg=np.zeros((1, 1)),
                               a=geo.a, b=geo.b, q=q, iso=iso)
-    return float(pushcycle.force(one, np.array([[v_m_s]])).f_t_N[0, 0])
+    return float(stroke.force(one, np.array([[v_m_s]])).f_t_N[0, 0])
 
 
 def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None,
@@ -545,9 +547,9 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
         if not res.ok:
             return {"reason": res.reason}
         pushes = res.pushes
-    L = sprint._check_distance(distance_m)
-    c = pushcycle.constants(setup, params)
-    model = pushcycle._torque_model(setup, params)
+    L = race.check_distance(distance_m)
+    c = stroke.constants(setup, params)
+    model = stroke.arm_torque_model(setup, params)
     rw, rr, m = c.wheel_radius_m, c.rim_radius_m, c.mass_kg
     t_now = x_now = v_now = 0.0
 
@@ -579,7 +581,7 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
                         rtol=rtol, atol=1e-10, max_step=0.05)
         t_now, (_, x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
         if sol.t_events[1].size:
-            return {sprint.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
+            return {race.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
         def line_coast(_t, y):
             return y[0] - L
         line_coast.terminal, line_coast.direction = True, 1
@@ -589,5 +591,5 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
                         events=line_coast, rtol=rtol, atol=1e-10)
         t_now, (x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
         if sol.t_events[0].size:
-            return {sprint.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
-    return {sprint.time_key(L): np.inf, "v_end_m_s": float(v_now), "pushes": len(pushes)}
+            return {race.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
+    return {race.time_key(L): np.inf, "v_end_m_s": float(v_now), "pushes": len(pushes)}

@@ -1,7 +1,8 @@
 """Energy of one push cycle: joint work step by step (paper sec. 2.1, Fig. 4).
 
 For each 1 deg step of the hand on the rim where the hand can hold the rim, each joint gives its
-maximal torque (:mod:`rcmodel.model.strength`) at its current angle and angular speed, and the energy of the
+maximal torque (:mod:`rcmodel.model.body.strength`)
+at its current angle and angular speed, and the energy of the
 step is the joint work
 
 .. math:: \\Delta W_k = \\sum_{j \\in \\{s, e\\}} T_j(q_j, |\\dot q_j|)\\,|dq_j/d\\alpha|\\,\\Delta\\alpha,
@@ -9,7 +10,7 @@ step is the joint work
 
 which equals the paper's "tangential force times one degree of hand travel" (F = J^-T tau; tested).
 The cycle energy is W(v) = sum_k Delta W_k; E_n(v) = (F_rr + F_a) pi D_wheel is what one cycle must
-supply (:func:`rcmodel.model.resistance.energy_needed`).
+supply (:func:`rcmodel.model.body.resistance.energy_needed`).
 
 Sign rules (parameter ``sign_rule``; the paper does not say):
 
@@ -31,16 +32,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.inputs.choices import CHOICES
-from rcmodel.model import kinematics, strength
-from rcmodel.model.kinematics import STEP_RAD
-from rcmodel.model.resistance import energy_needed
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.kinematics import STEP_RAD
+from rcmodel.model.body.resistance import energy_needed
 
 
 @dataclass(frozen=True)
 class CycleTerms:
     """Per position (shape ``S``), per alpha step (``n``), per joint (2: shoulder, elbow).
 
-    ``actuator`` is the index into :data:`rcmodel.model.strength.ACTUATORS` of the muscle group in use
+    ``actuator`` is the index into :data:`rcmodel.model.body.strength.ACTUATORS` of the muscle group in use
     (-1 where none may act); ``q`` the joint angle in the strength source's convention [rad];
     ``rate`` = |dq/d alpha|; ``speed_per_v`` = joint speed per unit chair speed [rad/s per m/s];
     ``amp`` = T_iso g(q) |dq/d alpha| Delta alpha [J] (separable models, zero where no work);
@@ -93,7 +94,7 @@ def terms(setup, params, shoulder_x_m, shoulder_y_m, *, beta_rad=None, dtype=np.
     """Speed-independent cycle terms at shoulder position(s) [m] (broadcast, any shape).
 
     ``beta_rad`` is the torso angle (default: the seat's); ``torque_model`` defaults to
-    :func:`rcmodel.model.strength.for_setup`.
+    :func:`rcmodel.model.body.strength.for_setup`.
     """
     kin = kinematics.for_setup(setup, shoulder_x_m, shoulder_y_m, beta_rad=beta_rad,
                                inc_form=params.inc_form, dtype=dtype,

@@ -1,12 +1,12 @@
 """Hand force on the pushrim: F = J^-T tau, its tangential and radial parts, and the contact rules.
 
-The arm is the Annex's planar two-link chain (:mod:`rcmodel.model.kinematics`): shoulder angle
+The arm is the Annex's planar two-link chain (:mod:`rcmodel.model.body.kinematics`): shoulder angle
 delta, elbow angle theta (= -gamma), hand
 
 .. math:: H = S + L_a\\,u(\\beta + \\pi + \\delta) + L_f\\,u(\\beta + \\delta + \\theta),
 
 so that J = dH/d(delta, theta) and, for joint torques tau (flexion positive, the conventions of
-:mod:`rcmodel.model.strength`: q_s = delta, q_e = pi - gamma, so dq_e = d theta), the static hand
+:mod:`rcmodel.model.body.strength`: q_s = delta, q_e = pi - gamma, so dq_e = d theta), the static hand
 force on the rim is F = J^-T tau (virtual work; arm inertia and gravity are neglected). With t the
 direction of the rim's motion at the hand and n the inward normal (towards the wheel centre),
 
@@ -108,7 +108,7 @@ def rim_directions(alpha_rad):
 
 
 def geometry(kin, *, arm_length_m, forearm_length_m, beta_rad) -> HandGeometry:
-    """:class:`HandGeometry` from :class:`rcmodel.model.kinematics.ArmKinematics`.
+    """:class:`HandGeometry` from :class:`rcmodel.model.body.kinematics.ArmKinematics`.
 
     ``beta_rad`` broadcasts against the position shape (one torso angle per position).
     """
@@ -316,7 +316,7 @@ def drive_terms(a, b, iso_Nm, q_rad, model, *, sign_rule="concentric", hand_cont
                 grip_coefficient=1.5, joint_speed_per_v=1.0) -> DriveTerms:
     """:class:`DriveTerms` from the hand geometry a, b ``S + (2,)``, the isometric torques
     ``iso_Nm`` ``S + (2, 2)`` [joint, flexion|extension], the joint angles ``q_rad`` ``S + (2,)``
-    and a :class:`rcmodel.model.strength.TorqueModel`; the joint speeds are |a| x
+    and a :class:`rcmodel.model.body.strength.TorqueModel`; the joint speeds are |a| x
     ``joint_speed_per_v`` x v.
 
     The bounds are those of :func:`torque_bounds` for a hand moving with the rim (v >= 0):

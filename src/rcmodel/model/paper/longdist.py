@@ -8,7 +8,7 @@ Two solvers:
 
 ``exact`` (default)
     safeguarded Newton on g(v) = W(v) - E_n(v), vectorised over positions, on the lean solver
-    terms of :mod:`rcmodel.model.speedroot` (float32 for maps); bisection on the full cycle terms
+    terms of :mod:`rcmodel.model.paper.speedroot` (float32 for maps); bisection on the full cycle terms
     for the non-separable (table, held) torque models.
 ``incremental``
     the paper's algorithm: start at rest and raise v by ``step_m_s`` while W(v) > E_n(v); the
@@ -29,8 +29,10 @@ import numpy as np
 
 from rcmodel import errors, paper
 from rcmodel.chunks import map_chunks
-from rcmodel.model import cycle, kinematics, search, speedroot, strength
-from rcmodel.model.resistance import energy_needed_coefficients
+from rcmodel.model import search
+from rcmodel.model.body import kinematics, strength
+from rcmodel.model.body.resistance import energy_needed_coefficients
+from rcmodel.model.paper import cycle, speedroot
 
 #: Reason codes of :class:`SpeedResult` (those of :data:`rcmodel.errors.REASONS` that apply here).
 REASONS = {k: errors.REASONS[k] for k in ("", "no_reach", "too_weak")}
@@ -94,12 +96,12 @@ def max_speed(setup, params, shoulder_x_m, shoulder_y_m, *, method="exact", step
     method : {"exact", "incremental"}
         See the module docstring; ``step_m_s`` is the incremental method's speed step.
     dtype : numpy dtype or None
-        Precision of the terms; None: float32 from :data:`rcmodel.model.speedroot.FLOAT32_FROM`
+        Precision of the terms; None: float32 from :data:`rcmodel.model.paper.speedroot.FLOAT32_FROM`
         positions on (v within 1e-5 m/s of float64), float64 below.
     chunk, workers : int
         Positions per block and threads (NumPy releases the GIL); defaults use every core, and
         blocks of :data:`SMALL_CHUNK` positions, :data:`MAP_CHUNK` from
-        :data:`rcmodel.model.speedroot.FLOAT32_FROM` positions on.
+        :data:`rcmodel.model.paper.speedroot.FLOAT32_FROM` positions on.
     """
     v, reason, _ = _solve(setup, params, shoulder_x_m, shoulder_y_m, method=method,
                           step_m_s=step_m_s, dtype=dtype, chunk=chunk, workers=workers)
@@ -221,7 +223,7 @@ def speed_map(setup, params, x_mm, y_mm, *, speed_m_s=None, dtype=None) -> Speed
 
 #: Search box of :func:`optimise` [mm]: the benchmark map's box, which holds the paper's optimum,
 #: coarse best and good region.
-SEARCH_BOX_MM = {"x": (-100.0, 200.0), "y": (200.0, 500.0)}
+SEARCH_BOX_MM = search.SHOULDER_BOX_MM
 
 
 def optimise(setup, params, *, x_mm=SEARCH_BOX_MM["x"], y_mm=SEARCH_BOX_MM["y"],

@@ -1,11 +1,11 @@
 """The sprint's torso search: the best torso angle beta for each push cycle, fast and exact.
 
-The sprint model (:mod:`rcmodel.model.sprint`) needs, at every cycle k of the race and for every
+The sprint model (:mod:`rcmodel.model.paper.sprint`) needs, at every cycle k of the race and for every
 pelvis position still racing, the torso angle that gives the most energy at the cycle's speed v_k.
 This module holds that search, apart from the race itself:
 
 :class:`CycleRows`
-    the speed-independent cycle terms (:class:`rcmodel.model.cycle.CycleTerms`) of every
+    the speed-independent cycle terms (:class:`rcmodel.model.paper.cycle.CycleTerms`) of every
     (pelvis, beta) row of a block, packed once so that W(v) of many rows costs one small matrix
     product per cycle.
 :class:`BestTorsoPerCycle`
@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rcmodel.model import cycle, speedroot
+from rcmodel.model.paper import cycle, speedroot
 
 _TINY = np.nextafter(0.0, 1.0)        # the smallest positive float64
 
@@ -34,7 +34,7 @@ _TINY = np.nextafter(0.0, 1.0)        # the smallest positive float64
 class CycleRows:
     """Cycle terms of the (pelvis, beta) rows of one block, packed for repeated W(v).
 
-    ``parts`` are :class:`rcmodel.model.cycle.CycleTerms` of consecutive pelvis sub-blocks, each of
+    ``parts`` are :class:`rcmodel.model.paper.cycle.CycleTerms` of consecutive pelvis sub-blocks, each of
     shape (pelvis, beta). Separable models: (R, K) arrays ``A`` (amp), ``BS`` (b s) and ``CS``
     (c s) over the entries (alpha step x joint) where some row of the sub-block does work, zero
     padded, so W(v) = sum A max(0, (1 + BS v) / (1 + CS v)) row by row.
@@ -77,8 +77,8 @@ class CycleRows:
     def _pack(t):
         """(A, BS, CS) of one part, cropped to the entries where some row does work.
 
-        A part is :class:`rcmodel.model.cycle.CycleTerms` or the same coefficients built lean,
-        :class:`rcmodel.model.speedroot.Rows` (A, B = b s, C = c s; the sprint's path).
+        A part is :class:`rcmodel.model.paper.cycle.CycleTerms` or the same coefficients built lean,
+        :class:`rcmodel.model.paper.speedroot.Rows` (A, B = b s, C = c s; the sprint's path).
         Cropping the columns no row of the sub-block uses (about a third, the no-contact range)
         costs one pass; packing every row to its own entries costs more than it saves.
         """
@@ -169,7 +169,7 @@ class BestTorsoPerStep:
     cycle evaluates every group's previous best entry, then only the entries whose bound ``U``
     (Delta W at an earlier, lower speed) reaches that value; a position whose speed fell has all
     its entries evaluated. Delta W uses the float64 operations of
-    :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly), ties go to the lowest beta as
+    :func:`rcmodel.model.paper.cycle.joint_work` (float32 terms widen exactly), ties go to the lowest beta as
     with ``np.argmax``, and the maxima are summed over a dense (pelvis, alpha) array, so W and beta
     are the same floats as :meth:`_brute`, the plain search used for the other models.
     ``evaluations`` counts the Delta W entries computed.
@@ -238,7 +238,7 @@ class BestTorsoPerStep:
 
     def _delta_w(self, e, v, c=None):
         """Delta W of entries ``e`` (coefficients ``c``) at speeds ``v``, float64 as in
-        :func:`rcmodel.model.cycle.joint_work` (float32 terms widen exactly)."""
+        :func:`rcmodel.model.paper.cycle.joint_work` (float32 terms widen exactly)."""
         if c is None:
             c = self.C.take(e, axis=1).astype(float, copy=False)
         x = c[0:2] * v
@@ -253,7 +253,8 @@ class BestTorsoPerStep:
 
     def __call__(self, idx, v):
         """(W, beta) of the positions ``idx`` at speeds ``v``; ``idx`` are the positions still
-        racing, so each call's are a subset of the previous call's (:func:`rcmodel.model.sprint._race`)."""
+        racing, so each call's are a subset of the previous call's
+        (:func:`rcmodel.model.paper.sprint._race`)."""
         if not self.fast:
             return self._brute(idx, v)
         v = np.asarray(v, float)

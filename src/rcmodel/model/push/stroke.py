@@ -1,12 +1,12 @@
 """Push-recovery ("cycle") model: the chair's speed within a cycle of one push and one recovery.
 
-A second model family beside the paper's (:mod:`rcmodel.model.longdist`, which stays the
+A second model family beside the paper's (:mod:`rcmodel.model.paper.longdist`, which stays the
 reproduction). The paper lets the hand push over the whole reach window once per wheel revolution at
 a constant speed; here the speed varies, the hands leave the rim, and catch and release are chosen.
 
 Both arms push (``params.cycle_arms = 2``), in phase, each with the joint torques of
-:mod:`rcmodel.model.strength` (one arm's shoulder and elbow). Our paper model's W is one arm's joint
-work set against the whole chair's resistance (:mod:`rcmodel.model.cycle`); ``cycle_arms = 1`` is
+:mod:`rcmodel.model.body.strength` (one arm's shoulder and elbow). Our paper model's W is one arm's joint
+work set against the whole chair's resistance (:mod:`rcmodel.model.paper.cycle`); ``cycle_arms = 1`` is
 that reading.
 
 Push (hands on the rims; the hands follow the rim, so the joint speeds follow from dq/ds and the
@@ -15,7 +15,7 @@ wheel's speed):
 .. math:: M \\frac{dv}{dt} = n_{arms} F_t(\\alpha, v) \\frac{R_{rim}}{R_{wheel}} - F_{res}(v),
           \\qquad F_{res} = f_0 + f_2 v^2,
 
-with F_t the best admissible tangential hand force (:mod:`rcmodel.model.handforce`). In the rim's
+with F_t the best admissible tangential hand force (:mod:`rcmodel.model.body.handforce`). In the rim's
 turning angle theta (d theta / dt = v / R_wheel) this is d(M v^2 / 2)/d theta =
 n F_t R_rim - F_res R_wheel, integrated on the 1 deg grid of the hand on the rim with the 3-stage
 Lobatto IIIA (Hermite-Simpson) collocation, 4th order, whose implicit equations for the whole push
@@ -56,9 +56,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rcmodel.model import handforce, kinematics, strength
-from rcmodel.model.coasting import coast, coast_time  # noqa: F401 (part of this API)
-from rcmodel.model.resistance import cycle_distance_m, energy_needed_coefficients
+from rcmodel.model.body import handforce, kinematics, strength
+from rcmodel.model.body.resistance import cycle_distance_m, energy_needed_coefficients
+from rcmodel.model.push.coasting import coast, coast_time  # noqa: F401 (part of this API)
 
 H_RAD = np.deg2rad(1.0)                                    #: node spacing of the push grid
 FINE_ALPHA_RAD = np.deg2rad(0.5 * np.arange(720))          #: nodes and midpoints
@@ -95,7 +95,7 @@ def effective_mass_kg(setup, params) -> float:
 
 
 def resistance_coefficients(setup) -> tuple[float, float]:
-    """(f0 [N], f2 [N s^2/m^2]) with F_res = f0 + f2 v^2 (:mod:`rcmodel.model.resistance`)."""
+    """(f0 [N], f2 [N s^2/m^2]) with F_res = f0 + f2 v^2 (:mod:`rcmodel.model.body.resistance`)."""
     e0, e2 = energy_needed_coefficients(setup)
     d = cycle_distance_m(setup)
     return e0 / d, e2 / d
@@ -145,14 +145,14 @@ class PushTerms:
             a=self.a[pos], b=self.b[pos], q=self.q[pos], iso=self.iso[pos]), (pos,))
 
 
-def _torque_model(setup, params):
+def arm_torque_model(setup, params):
     """One arm's torque model (a parameter set's ``arms: both`` doubling is the paper model's)."""
     if getattr(params, "arms", "one") != "one":
         params = dataclasses.replace(params, arms="one")
     return strength.for_setup(setup, params)
 
 
-def _longest_window(reach):
+def longest_window(reach):
     """(alpha_end_deg, length) of each row's longest circular run of reachable 1 deg nodes."""
     m = np.concatenate([reach, reach], axis=-1)
     c = np.cumsum(m, axis=-1)
@@ -177,12 +177,12 @@ def terms(setup, params, shoulder_x_m, shoulder_y_m, *, beta_rad=None,
                                shoulder_x=getattr(params, "shoulder_x", "forward"))
     a_len, f_len = setup.athlete.arm_length_m, setup.athlete.forearm_length_m
     geo = handforce.geometry(kin, arm_length_m=a_len, forearm_length_m=f_len, beta_rad=beta)
-    end, length = _longest_window(kin.reachable[:, ::2])
+    end, length = longest_window(kin.reachable[:, ::2])
     k = max(2 * int(length.max(initial=1)) - 1, 1)
     idx = (2 * end[:, None] - np.arange(k)[None, :]) % FINE_ALPHA_RAD.size
     rows = np.arange(idx.shape[0])[:, None]
     q = np.stack([kin.delta, np.pi - kin.gamma], -1)[rows, idx]
-    model = torque_model if torque_model is not None else _torque_model(setup, params)
+    model = torque_model if torque_model is not None else arm_torque_model(setup, params)
     iso = np.stack([np.stack([model.torque(2 * j + d, q[..., j], 0.0) for d in (0, 1)], -1)
                     for j in (0, 1)], -2)
     return PushTerms(shape=shape, n_nodes=length.astype(int), alpha_deg=0.5 * idx,
@@ -191,7 +191,7 @@ def terms(setup, params, shoulder_x_m, shoulder_y_m, *, beta_rad=None,
 
 
 def _drive_terms(t: PushTerms) -> handforce.DriveTerms:
-    """:class:`rcmodel.model.handforce.DriveTerms` of ``t`` (computed once, cached on ``t``)."""
+    """:class:`rcmodel.model.body.handforce.DriveTerms` of ``t`` (computed once, cached on ``t``)."""
     pre = t.__dict__.get("_drive")
     if pre is None:
         c = t.c
@@ -214,9 +214,9 @@ def _derive(parent: PushTerms, child: PushTerms, index) -> PushTerms:
 def force(t: PushTerms, v_m_s) -> handforce.HandForce:
     """Best admissible hand force at every fine point at chair speed ``v_m_s`` (P, 1) or (P, K).
 
-    The bounds of :func:`rcmodel.model.handforce.torque_bounds` and the pair of
-    :func:`rcmodel.model.handforce.best_torques`, with the speed-independent parts computed once
-    per terms (:func:`rcmodel.model.handforce.drive_terms`).
+    The bounds of :func:`rcmodel.model.body.handforce.torque_bounds` and the pair of
+    :func:`rcmodel.model.body.handforce.best_torques`, with the speed-independent parts computed once
+    per terms (:func:`rcmodel.model.body.handforce.drive_terms`).
     """
     pre = _drive_terms(t)
     return handforce.best_drive(pre.cut, handforce.drive_bounds(pre, t.model, v_m_s),
@@ -239,7 +239,7 @@ def drive(t: PushTerms, v_m_s):
 
 
 # ------------------------------------------------------------------------------------------
-# recovery: the chair coasts (closed form, :mod:`rcmodel.model.coasting`)
+# recovery: the chair coasts (closed form, :mod:`rcmodel.model.push.coasting`)
 # ------------------------------------------------------------------------------------------
 
 def recovery_time_s(q_release_rad, q_catch_rad, c: Constants):
@@ -261,7 +261,7 @@ class PushTrace:
     """One push per row: fine points j (0.5 deg apart) from the catch; ``n_steps`` 1 deg steps.
 
     ``speed_m_s``, ``time_s`` (R, J); beyond each row's release the values are held. ``hand`` is
-    the :class:`rcmodel.model.handforce.HandForce` at the fine points (computed when first
+    the :class:`rcmodel.model.body.handforce.HandForce` at the fine points (computed when first
     asked), ``sub`` the row terms.
     """
 
@@ -383,7 +383,7 @@ def simpson(values, n_steps):
 # catch and release: the constant-speed energy balance over candidate pairs
 # ------------------------------------------------------------------------------------------
 
-def _cumulative_work(t: PushTerms, v_m_s, quadrature="simpson"):
+def cumulative_work(t: PushTerms, v_m_s, quadrature="simpson"):
     """One arm's work from the window's first node to each node [J], (P, L_max) ("simpson", or
     "trapezoid" on the nodes only), or,
     for ``quadrature="nodes"`` (the paper's one point per degree), up to and including each node
@@ -414,7 +414,7 @@ def _node_view(t: PushTerms) -> PushTerms:
     return view
 
 
-def _pair_recovery(t: PushTerms, c_i, r_i):
+def pair_recovery(t: PushTerms, c_i, r_i):
     rows = np.arange(t.q.shape[0])[:, None]
     return recovery_time_s(t.q[rows, 2 * r_i], t.q[rows, 2 * c_i], t.c)
 
@@ -431,7 +431,7 @@ class _Balance:
         if not keep.any():
             keep[:1] = True
         self.c_i, self.r_i, self.ok = c_i[:, keep], r_i[:, keep], ok[:, keep]
-        self.t_rec = _pair_recovery(t, self.c_i, self.r_i)
+        self.t_rec = pair_recovery(t, self.c_i, self.r_i)
         self.dist0 = t.c.wheel_radius_m * (self.r_i - self.c_i) * H_RAD
         first = self.c_i.min(1)              # there is at least one column
         span = self.r_i.max(1) - first
@@ -455,7 +455,7 @@ class _Balance:
 
     def __call__(self, v):
         c = self.c
-        cum = _cumulative_work(self.sub, v, self.quadrature)
+        cum = cumulative_work(self.sub, v, self.quadrature)
         if self.flat is None:   # flat indices into cum: np.take is the fastest gather
             rows = cum.shape[1] * np.arange(cum.shape[0])[:, None]
             self.flat = (rows + self.rc[0], rows + self.rc[1])
@@ -527,7 +527,7 @@ def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_i
     return v, c_i[rows, best], r_i[rows, best], strong
 
 
-def _pairs(n_nodes, step, around=None, half=3):
+def pairs(n_nodes, step, around=None, half=3):
     """Candidate (catch, release) node pairs (P, Q) and their mask (catch < release <= L - 1)."""
     last = np.maximum(n_nodes - 1, 0)[:, None]
     if around is None:
@@ -548,7 +548,7 @@ def choose_contact(t: PushTerms, *, catch_i=None, release_i=None, quadrature="si
     Given pairs are used as they are; otherwise ``contact_rule`` decides (module docstring).
     Returns ``(v_m_s, catch_i, release_i, ok)``; ``ok`` is False where no push beats rolling
     resistance. Each position's answer is the one it gets alone (a map equals
-    :func:`rcmodel.model.pushcruise.cruise` position by position).
+    :func:`rcmodel.model.push.cruise.cruise` position by position).
     """
     n = t.n_nodes
     if catch_i is not None:
@@ -566,11 +566,11 @@ def choose_contact(t: PushTerms, *, catch_i=None, release_i=None, quadrature="si
         stop = np.where((after & ~f).any(1), stop, n) - 1
         c_i, r_i = first[:, None], np.maximum(stop, first)[:, None]
         return _steady_speed(t, c_i, r_i, r_i > c_i, quadrature)
-    c_i, r_i, ok = _pairs(n, COARSE_STEP)   # coarse scan on the nodes, then the given quadrature
+    c_i, r_i, ok = pairs(n, COARSE_STEP)   # coarse scan on the nodes, then the given quadrature
     # each position on its own grid 0, 5, 10 ... (not the end of its window where a longer
     # window in the same batch clips the grid there): a position's answer is the same in any map
     g = np.arange(0, int(n.max(initial=1)), COARSE_STEP)
     ok &= (c_i == np.repeat(g, g.size)) & (r_i == np.tile(g, g.size))
     v, c0, r0, _ = _steady_speed(t, c_i, r_i, ok, "trapezoid", tol_m_s=1e-2)
-    c_i, r_i, ok = _pairs(n, 1, around=(c0, r0))
+    c_i, r_i, ok = pairs(n, 1, around=(c0, r0))
     return _steady_speed(t, c_i, r_i, ok, quadrature, near=v)
