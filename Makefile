@@ -12,12 +12,12 @@ define run_pytest
 	  exit $$rc; }
 endef
 
-.PHONY: help install bytecode test lint unit slow pytest nbtest site-test book book-only book-build live \
-	sweep bench clean
+.PHONY: help install browser bytecode test lint unit slow pytest nbtest site-test book book-only \
+	book-build live sweep bench clean
 
 help:
 	@echo "make book   - set up .venv, rerun the athlete reports, build the book (_build/html)"
-	@echo "make test   - set up .venv, run the linters and the whole test suite (what CI runs)"
+	@echo "make test   - set up .venv and the browser, run the linters and the whole test suite (what CI runs)"
 	@echo "make live   - serve the interactive page with Voila on http://127.0.0.1:8866"
 	@echo "make sweep  - rerun the athlete report for every file in data/athletes/"
 	@echo "make bench  - run the benchmarks in benchmarks/ (each prints its ratios, exits 1 on a miss)"
@@ -31,10 +31,16 @@ $(STAMP): requirements.txt pyproject.toml
 
 install: $(STAMP)
 
-# make test: linters, unit tests (<= 60 s), the slow group, then the book built once (the sweep
-# once if its reports are missing, every notebook executed once through jupyter-cache) and
-# tested as it will be published: the executed notebooks' outputs, then the site in a browser.
-test: lint bytecode unit slow site-test
+# make test: the browser first (so a missing one stops the run before the long part), linters,
+# unit tests (<= 60 s), the slow group, then the book built once (the sweep once if its reports
+# are missing, every notebook executed once through jupyter-cache) and tested as it will be
+# published: the executed notebooks' outputs, then the site in a browser.
+test: browser lint bytecode unit slow site-test
+
+# Debian's chromium for the browser tests (or RCMODEL_CHROMIUM): installed with apt-get when
+# missing and run as root; otherwise one line with the command to run, and exit 2.
+browser:
+	@bash .ci/ensure-browser
 
 # pip byte-compiles a regular install; an editable one is compiled again by every process when
 # PYTHONDONTWRITEBYTECODE is set (as on the development machine): ~0.1 s per command-line run.
@@ -59,7 +65,7 @@ pytest: unit slow
 nbtest: book-only
 	$(call run_pytest,-m book tests/test_notebooks.py)
 
-site-test: book-only
+site-test: browser book-only
 	$(call run_pytest,-m "book or browser")
 
 # book/_ext/nbcache.py first clears the notebook cache (and the athlete reports) when src/,
