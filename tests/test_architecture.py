@@ -110,6 +110,59 @@ def test_no_import_cycle():
             visit(m)
 
 
+def _module_level(body):
+    """Statements run at import time: the body and what if/try/with blocks at that level hold."""
+    for node in body:
+        yield node
+        for field in ("body", "orelse", "finalbody"):
+            if isinstance(node, (ast.If, ast.Try, ast.With)):
+                yield from _module_level(getattr(node, field, []))
+        for handler in getattr(node, "handlers", []):
+            yield from _module_level(handler.body)
+
+
+def _shadowed_imports(source: str) -> list[str]:
+    """Module-level names bound by an import and bound again by a def, class or assignment.
+
+    ruff's F811 reports a redefinition only while the first binding is *unused*; an import used
+    at import time and later shadowed by ``def`` (``studies/combined.py``'s module ``search`` and
+    its function ``search()``: every call inside a function then reaches the function) passes
+    ``ruff check --select ALL``. This check catches it.
+    """
+    imported, bound = {}, []
+    for node in _module_level(ast.parse(source).body):
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            imported.update({(a.asname or a.name).split(".")[0]: node.lineno for a in node.names})
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            bound.append((node.name, node.lineno))
+        elif isinstance(node, (ast.Assign, ast.AnnAssign, ast.AugAssign, ast.For)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            bound += [(n.id, node.lineno) for t in targets for n in ast.walk(t)
+                      if isinstance(n, ast.Name)]
+    return [f"{name}: imported on line {imported[name]}, bound again on line {line}"
+            for name, line in bound if name in imported]
+
+
+def test_shadow_check_catches_a_module_shadowed_by_a_function():
+    """Guards the check itself, on the pattern that broke ``rcmodel calibrate --search``."""
+    bug = ("from rcmodel.model import search\n"
+           "QUICK = search.QUICK_GRIDS\n"
+           "def screen():\n    return search.QUICK_GRIDS\n"
+           "def search():\n    return screen()\n")
+    assert _shadowed_imports(bug) == ["search: imported on line 1, bound again on line 5"]
+    assert _shadowed_imports("import numpy as np\nnp = None\n")
+    assert _shadowed_imports("try:\n    import yaml\nexcept ImportError:\n    yaml = None\n")
+    fixed = bug.replace("import search", "import search as model_search")
+    assert not _shadowed_imports(fixed.replace("search.Q", "model_search.Q"))
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_no_import_is_shadowed(module):
+    """Guards against a module-level name that is both an import and a def/class/assignment."""
+    found = _shadowed_imports(MODULES[module].read_text(encoding="utf-8"))
+    assert not found, f"{MODULES[module].relative_to(ROOT)}: " + "; ".join(found)
+
+
 @pytest.mark.parametrize("module", sorted(MODULES))
 def test_module_is_at_most_600_lines(module):
     """Guards the module size limit of the house style (split by concern when it grows)."""

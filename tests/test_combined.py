@@ -191,6 +191,51 @@ def test_reproduce_json_contract(capsys):
     assert by["contact_start_deg"]["model"] == 65.0 and by["contact_end_deg"]["model"] > 300
 
 
+#: A small grid of the long-distance screen: the literature reading and two one-change readings.
+SMALL_SCREEN = ({}, {"arctan": "literal"}, {"shoulder X": "backward"})
+
+
+def _key(row):
+    return combined.label(row["choices"])
+
+
+def test_long_screen_runs_on_a_small_grid(monkeypatch):
+    """Stage 1 of ``rcmodel calibrate --search`` (it crashed on its first call: the module
+    ``search`` was shadowed by the function ``search()``), on three combinations."""
+    picked = [c for c in combined.long_combinations(1) if combined.changes(c) in SMALL_SCREEN]
+    assert len(picked) == len(SMALL_SCREEN)
+    monkeypatch.setattr(combined, "long_combinations", lambda max_changes: picked)
+    rows = combined.long_screen(Setup.from_yaml())
+    assert len(rows) == 2 * len(picked)                      # one row per alpha label
+    order = [(-r["long_hits"], r["distance_mm"]) for r in rows]
+    assert order == sorted(order)                            # best first
+    px, py = the_paper.LONG_FINE_SHOULDER_MM
+    c0_paper, c1_paper = the_paper.CONTACT_DEG
+    by = {_key(r): r for r in rows}
+    for r in rows:
+        x, y = r["optimum_mm"]
+        assert r["distance_mm"] == pytest.approx(math.hypot(x - px, y - py), abs=0.05)
+        c0, c1 = r["contact_deg"]
+        assert ("contact_start_deg" in r["hits"]) == (abs(c0 - c0_paper) <= 5.0)
+        assert ("contact_end_deg" in r["hits"]) == (abs(c1 - c1_paper) <= 5.0)
+        assert ("long_fine_x_mm" in r["hits"]) == (abs(x - px) <= 20.0)
+        assert r["long_hits"] == len(r["hits"])
+        if r["choices"]["alpha label"] == "along_push":
+            # the same model read in the frame alpha' = 360 - alpha: same optimum, mirrored window
+            ours = by[_key({"choices": {**r["choices"], "alpha label": "ours"}})]
+            assert r["optimum_mm"] == ours["optimum_mm"]
+            assert r["contact_deg"] == [(360.0 - ours["contact_deg"][1]) % 360,
+                                        (360.0 - ours["contact_deg"][0]) % 360]
+    # a committed result: the screen today gives the rows of data/reference/combined_search.json
+    committed = {_key(r): r for r in combined.load_record()["long_screen"]}
+    for key, r in by.items():
+        c = committed[key]
+        assert (r["choices"], r["hits"], r["contact_deg"]) == (c["choices"], c["hits"], c["contact_deg"])
+        assert r["optimum_mm"] == pytest.approx(c["optimum_mm"], abs=0.5), key
+        assert (r["distance_mm"], r["v_ratio"]) == pytest.approx((c["distance_mm"], c["v_ratio"]),
+                                                                 abs=1e-3), key
+
+
 def test_search_rejects_options_it_does_not_use(capsys):
     assert cli.main(["calibrate", "--search", "--variant", "push sign rule"]) == 2
     assert "--variant" in capsys.readouterr().err

@@ -44,7 +44,7 @@ import numpy as np
 
 from rcmodel import io, paper
 from rcmodel.inputs.config import DATA_DIR, PARAMETERS_DIR, Params, Setup
-from rcmodel.model import search
+from rcmodel.model import search as model_search  # not `search`: the module defines search()
 from rcmodel.model.body import kinematics
 from rcmodel.model.paper import longdist, sprint
 from rcmodel.studies import calibrate, variants
@@ -118,9 +118,9 @@ DIMENSIONS = {**LONG_DIMENSIONS, "alpha label": {k: ({"alpha_label": k}, {}, v)
               **SPRINT_DIMENSIONS}
 
 #: The screen and the final scoring use the one quick setting (:data:`rcmodel.model.search.QUICK_GRIDS`).
-QUICK = {"long_steps_mm": search.QUICK_GRIDS.long_steps_mm,
-         "sprint_steps_mm": search.QUICK_GRIDS.sprint_steps_mm,
-         "map_step_mm": search.QUICK_GRIDS.map_step_mm}
+QUICK = {"long_steps_mm": model_search.QUICK_GRIDS.long_steps_mm,
+         "sprint_steps_mm": model_search.QUICK_GRIDS.sprint_steps_mm,
+         "map_step_mm": model_search.QUICK_GRIDS.map_step_mm}
 
 
 def default_choices() -> dict:
@@ -207,7 +207,7 @@ def rows(numbers: dict) -> list[dict]:
 
 def _long_numbers(setup, params) -> dict:
     s = params.apply(setup)
-    opt = longdist.optimise(s, params, steps_mm=search.QUICK_GRIDS.long_steps_mm, refine=False)
+    opt = longdist.optimise(s, params, steps_mm=model_search.QUICK_GRIDS.long_steps_mm, refine=False)
     x, y = (m / 1000 for m in paper.LONG_FINE_SHOULDER_MM)
     out = {"long_fine_x_mm": opt.fine["shoulder_mm"][0], "long_fine_y_mm": opt.fine["shoulder_mm"][1],
            "long_fine_v_max_m_s": opt.fine["v_max_m_s"],
@@ -268,7 +268,7 @@ def sprint_combinations(long_choices):
 def _sprint_screen_row(setup, choices, base) -> dict:
     p = params_for(choices, base)
     s = p.apply(setup)
-    opt = sprint.optimise(s, p, steps_mm=search.QUICK_GRIDS.sprint_steps_mm, refine=False)
+    opt = sprint.optimise(s, p, steps_mm=model_search.QUICK_GRIDS.sprint_steps_mm, refine=False)
     res = sprint.simulate(s, p, *(m / 1000 for m in paper.SPRINT_START_PELVIS_MM))
     if not res.ok or not np.isfinite(opt.refined["t_100m_s"]):
         # no race from the paper's first pelvis, or none anywhere: not a candidate
@@ -294,7 +294,7 @@ def _sprint_screen_row(setup, choices, base) -> dict:
 
 def _quick_optimum_target():
     def compute(setup, params):
-        return float(sprint.optimise(setup, params, steps_mm=search.QUICK_GRIDS.sprint_steps_mm)
+        return float(sprint.optimise(setup, params, steps_mm=model_search.QUICK_GRIDS.sprint_steps_mm)
                      .refined["t_100m_s"])
     t = calibrate.TARGETS["t_100m_at_optimum"]
     return dataclasses.replace(t, compute=compute,
