@@ -51,7 +51,7 @@ def best_of(fn, n, name=None):
     return wall, out
 
 
-def reference_cycle(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, tol_m_s=1e-9):
+def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, tol_m_s=1e-9):
     """Periodic cycle by secant on the catch speed; pushes and recoveries with solve_ivp."""
     from scipy.integrate import solve_ivp
 
@@ -101,7 +101,7 @@ def main() -> int:
     t_cyc, cr = best_of(lambda: cruise.cruise(setup, params, x, y), 5, "cycle")
     r = cr.at()
     t0 = time.perf_counter()
-    v_ref, _ = reference_cycle(setup, params, x, y, r["catch_deg"], r["contact_arc_deg"],
+    v_ref, _ = reference_push(setup, params, x, y, r["catch_deg"], r["contact_arc_deg"],
                                r["speed_catch_m_s"])
     t_ref = time.perf_counter() - t0
     agree = abs(v_ref - r["speed_catch_m_s"]) < 1e-4 * v_ref
@@ -131,7 +131,7 @@ def main() -> int:
     ref = push_sprint.reference_race(setup, params, 0.100, 0.050, pushes=race.pushes)
     t_rref = time.perf_counter() - t0
     t_m, t_r = race.summary["t_100m_s"], ref["t_100m_s"]
-    print(f"100 m race ({race.summary['cycles']} pushes): {t_race * 1e3:.0f} ms (target "
+    print(f"100 m race ({race.summary['pushes']} pushes): {t_race * 1e3:.0f} ms (target "
           f"{TARGETS_S['race'] * 1e3:.0f} ms); solve_ivp reference {t_rref:.1f} s, ratio "
           f"{t_rref / t_race:.0f}x; t_100m {t_m:.4f} vs {t_r:.4f} s")
     ok &= t_race <= TARGETS_S["race"] and abs(t_m - t_r) < 1e-3

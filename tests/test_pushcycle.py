@@ -98,7 +98,7 @@ def test_paper_limit_gives_the_paper_v_max(paper, xy):
     """One arm, no contact rule, the whole window, recovery = rest of the revolution, constant
     speed: the paper model's v_max."""
     setup, params = paper
-    p = params.replace(cycle_arms=1, hand_contact="free", contact_rule="window",
+    p = params.replace(push_arms=1, hand_contact="free", contact_rule="window",
                        recovery_rule="revolution")
     ref = float(longdist.max_speed(setup, params, *xy).v_max_m_s)
     nodes = cruise.cruise(setup, p, *xy, hold_speed=True, quadrature="nodes")
@@ -143,7 +143,7 @@ CYCLE_KEYS = {"v_mean_m_s", "push_frequency_hz", "relative_push_time", "catch_de
 
 
 def test_cli_long_cycle_json(capsys):
-    assert cli.main(["long", "--model", "cycle", "--shoulder-mm", "80", "332", "--json"]) == 0
+    assert cli.main(["long", "--model", "push", "--shoulder-mm", "80", "332", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert CYCLE_KEYS <= set(out)
     assert set(out["peak_joint_speed_deg_s"]) == {"shoulder", "elbow"}
@@ -152,23 +152,23 @@ def test_cli_long_cycle_json(capsys):
 
 @pytest.mark.slow
 def test_cli_long_cycle_optimise_json(capsys):
-    assert cli.main(["long", "--model", "cycle", "--optimise", "--step-mm", "50", "25",
+    assert cli.main(["long", "--model", "push", "--optimise", "--step-mm", "50", "25",
                      "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert {"shoulder_mm", "v_mean_m_s", "at_box_edge"} <= set(out)
+    assert {"shoulder_mm", "v_mean_m_s", "at_edge"} <= set(out)
     box = longdist.SEARCH_BOX_MM
     x, y = out["shoulder_mm"]
     assert box["x"][0] <= x <= box["x"][1] and box["y"][0] <= y <= box["y"][1]
     edge = min(abs(x - box["x"][0]), abs(x - box["x"][1]), abs(y - box["y"][0]),
                abs(y - box["y"][1])) < 1e-6
-    assert out["at_box_edge"] is edge
+    assert out["at_edge"] is edge
 
 
 def test_cli_paper_keys_unchanged_and_map_cycle(capsys):
     assert cli.main(["long", "--shoulder-mm", "80", "332", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert "v_max_m_s" in out and "v_mean_m_s" not in out
-    assert cli.main(["map", "--model", "cycle", "--x-mm", "0", "100", "--y-mm", "300", "350",
+    assert cli.main(["map", "--model", "push", "--x-mm", "0", "100", "--y-mm", "300", "350",
                      "--step-mm", "50"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].startswith("x_mm,y_mm,v_mean_m_s") and len(lines) == 7
@@ -184,7 +184,7 @@ def test_unreachable_shoulder_gives_zero_and_a_reason(paper, capsys):
     setup, params = paper
     r = cruise.cruise(setup, params, 1.0, 1.0)
     assert str(r.reason) == "no_reach" and float(r.v_mean_m_s) == 0.0
-    assert cli.main(["long", "--model", "cycle", "--shoulder-mm", "1000", "1000", "--json"]) == 0
+    assert cli.main(["long", "--model", "push", "--shoulder-mm", "1000", "1000", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["reason"] == "no_reach" and out["v_mean_m_s"] == 0.0
 
@@ -219,18 +219,18 @@ def test_seat_study_reports_edges_and_evidence(paper):
     from rcmodel.studies import seat
 
     (row,) = seat.answer([DEFAULT_ATHLETE], steps_mm=(50.0, 25.0), refine=False)
-    assert isinstance(row["cycle_at_box_edge"], bool) and isinstance(row["paper_at_box_edge"], bool)
+    assert isinstance(row["push_at_edge"], bool) and isinstance(row["paper_at_box_edge"], bool)
     lt, beta = 550.0, np.deg2rad(20.0)
-    x, y = row["cycle_shoulder_mm"]
+    x, y = row["push_shoulder_mm"]
     assert row["pelvis_mm"] == pytest.approx([x - lt * np.cos(beta), y - lt * np.sin(beta)])
-    if row["cycle_at_box_edge"]:
+    if row["push_at_edge"]:
         assert "at" in row["beyond_edge"] and len(row["beyond_edge"]) >= 2
 
 
 def test_cli_cycle_refuses_huge_grids(capsys):
-    assert cli.main(["long", "--model", "cycle", "--optimise", "--step-mm", "0.5", "0.5"]) == 2
+    assert cli.main(["long", "--model", "push", "--optimise", "--step-mm", "0.5", "0.5"]) == 2
     assert "--step-mm = 0.5 0.5" in capsys.readouterr().err
-    assert cli.main(["map", "--model", "cycle", "--x-mm", "-100", "200", "--y-mm", "200", "500",
+    assert cli.main(["map", "--model", "push", "--x-mm", "-100", "200", "--y-mm", "200", "500",
                      "--step-mm", "1"]) == 2
     err = capsys.readouterr().err
     assert "--step-mm = 1" in err and err.count("\n") == 1

@@ -62,10 +62,10 @@ def test_race_against_solve_ivp(paper):
     setup, params = paper
     r = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=30.0)
     ref = push_sprint.reference_race(setup, params, 0.100, 0.050, distance_m=30.0)
-    assert ref["pushes"] == r.summary["cycles"]
+    assert ref["pushes"] == r.summary["pushes"]
     # the model's first push from rest is timed with a constant force per 0.5 deg (~1e-4 s)
     assert r.summary["t_30m_s"] == pytest.approx(ref["t_30m_s"], abs=5e-4)
-    assert r.summary["v_end_m_s"] == pytest.approx(ref["v_end_m_s"], rel=1e-4)
+    assert r.summary["v_finish_m_s"] == pytest.approx(ref["v_finish_m_s"], rel=1e-4)
 
 
 def test_torso_rules_keep_beta_where_they_should(paper):
@@ -104,28 +104,28 @@ def test_race_time_many_matches_single(paper):
 
 @pytest.mark.slow
 def test_cli_optimise_json(capsys):
-    assert cli.main(["sprint", "--model", "cycle", "--optimise", "--step-mm", "200", "200",
+    assert cli.main(["sprint", "--model", "push", "--optimise", "--step-mm", "200", "200",
                      "--distance-m", "20", "--json"]) == 0
     js = json.loads(capsys.readouterr().out)
     x, y = js["pelvis_mm"]
     assert 0 <= x <= 500 and 0 <= y <= 500
-    assert js["t_20m_s"] > 0 and isinstance(js["at_box_edge"], bool)
+    assert js["t_20m_s"] > 0 and isinstance(js["at_edge"], bool)
     assert js["t_20m_s"] <= js["coarse"]["t_20m_s"] + 1e-9
 
 
 def test_bad_pelvis_is_one_line_error(capsys):
-    assert cli.main(["sprint", "--model", "cycle", "--pelvis-mm", "1500", "1500"]) == 2
+    assert cli.main(["sprint", "--model", "push", "--pelvis-mm", "1500", "1500"]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "pelvis" in err
 
 
 def test_cli_json_and_csv_contract(tmp_path, capsys):
     out = tmp_path / "trace.csv"
-    assert cli.main(["sprint", "--model", "cycle", "--json", "--csv", str(out)]) == 0
+    assert cli.main(["sprint", "--model", "push", "--json", "--csv", str(out)]) == 0
     js = json.loads(capsys.readouterr().out)
-    for key in ("t_100m_s", "v_end_m_s", "cycles", "push_frequency_hz"):
+    for key in ("t_100m_s", "v_finish_m_s", "pushes", "push_frequency_hz"):
         assert isinstance(js[key], (int, float)) and js[key] > 0, key
-    assert isinstance(js["cycles"], int)
+    assert isinstance(js["pushes"], int)
     with out.open(newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert list(rows[0]) == ["time_s", "distance_m", "speed_m_s", "phase"]
@@ -135,7 +135,7 @@ def test_cli_json_and_csv_contract(tmp_path, capsys):
     # push frequency: cycles over the time they take (an independent count from the trace)
     ph = [r["phase"] for r in rows]
     pushes = sum(1 for i in range(len(ph)) if ph[i] == "push" and (i == 0 or ph[i - 1] != "push"))
-    assert pushes == js["cycles"]
+    assert pushes == js["pushes"]
 
 
 def test_paper_json_keys_unchanged(capsys):
@@ -175,11 +175,11 @@ def test_cycle_table_flags_values_inside_and_outside_the_spread():
     cn = df[(df["quantity"] == "contact_arc_deg") & (df["source_key"] == "CN")].iloc[0]
     inside = {"contact_arc_deg": cn["value"] + 0.5 * cn["sd"]}
     outside = {"contact_arc_deg": cn["value"] + 1.5 * cn["sd"]}
-    t = cycle_validation.cycle_table(inside, outside, df)
+    t = cycle_validation.push_table(inside, outside, df)
     row = t[(t["quantity"] == "contact arc") & (t["source"] == "CN")].iloc[0]
-    assert row["paper_within"] is True and row["cycle_within"] is False
+    assert row["paper_within"] is True and row["push_within"] is False
     # a single reported value counts within 15 %: Co90's 0.30 for distance strokes
-    t = cycle_validation.cycle_table({"relative_push_time": 0.33}, {"relative_push_time": 0.36},
+    t = cycle_validation.push_table({"relative_push_time": 0.33}, {"relative_push_time": 0.36},
                                      df)
     row = t[t["condition"] == "5 racers, distance strokes, roller"].iloc[0]
-    assert row["paper_within"] is True and row["cycle_within"] is False
+    assert row["paper_within"] is True and row["push_within"] is False

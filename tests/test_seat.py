@@ -59,7 +59,7 @@ def test_edge_flags_agree_with_the_coordinates(paper_study):
     for rows in (paper_study.free, paper_study.wheel_top):
         for r in rows:
             for key, flag in (("paper_shoulder_mm", "paper_at_box_edge"),
-                              ("cycle_shoulder_mm", "cycle_at_box_edge")):
+                              ("push_shoulder_mm", "push_at_edge")):
                 assert _inside_closed_box(r[key])
                 assert r[flag] == _on_edge(r[key]), (r["athlete"], key, r[key])
 
@@ -69,7 +69,7 @@ def test_edge_flags_agree_for_every_athlete():
     for seat_constraint in ("none", "wheel_top"):
         for r in seat.answer(steps_mm=COARSE, refine=False, seat_constraint=seat_constraint):
             for key, flag in (("paper_shoulder_mm", "paper_at_box_edge"),
-                              ("cycle_shoulder_mm", "cycle_at_box_edge")):
+                              ("push_shoulder_mm", "push_at_edge")):
                 assert r[flag] == _on_edge(r[key]), (r["athlete"], seat_constraint, key)
 
 
@@ -78,14 +78,14 @@ def test_wheel_top_optimum_satisfies_its_constraint(paper_study):
     r_wheel_mm = setup.chair.wheel_diameter_mm / 2
     free, wt = paper_study.free[0], paper_study.wheel_top[0]
     assert wt["seat_constraint"] == "wheel_top"
-    assert wt["cycle_shoulder_mm"][1] >= r_wheel_mm - 1e-9
+    assert wt["push_shoulder_mm"][1] >= r_wheel_mm - 1e-9
     # a constraint can only cost speed
-    assert wt["cycle_v_mean_m_s"] <= free["cycle_v_mean_m_s"] + 1e-9
+    assert wt["push_v_mean_m_s"] <= free["push_v_mean_m_s"] + 1e-9
     # the flag agrees with the coordinates
-    assert wt["cycle_on_seat_constraint"] == bool(np.isclose(wt["cycle_shoulder_mm"][1], r_wheel_mm))
+    assert wt["push_on_seat_constraint"] == bool(np.isclose(wt["push_shoulder_mm"][1], r_wheel_mm))
     # below the wheel top the switch forbids the position, above it the model runs as usual
     p = params.replace(seat_constraint="wheel_top")
-    x = wt["cycle_shoulder_mm"][0] / 1000
+    x = wt["push_shoulder_mm"][0] / 1000
     below = seat.push_seat.cruise_positions(setup, p, [x], [(r_wheel_mm - 20) / 1000])
     assert below["reason"][0] == "seat" and below["v_mean_m_s"][0] == 0.0
 
@@ -99,7 +99,7 @@ def test_speed_rises_beyond_the_box_edge(paper_study):
     """A1's finding, as a relation: the cycle model's optimum is on the edge and the speed is
     higher 50 mm beyond it (the box, not the model, stops the search)."""
     free = paper_study.free[0]
-    assert free["cycle_at_box_edge"]
+    assert free["push_at_edge"]
     scan = paper_study.scans.set_index("offset_mm")
     v = scan["v_mean_m_s"]
     assert v.loc[50.0] > v.loc[0.0]
@@ -107,7 +107,7 @@ def test_speed_rises_beyond_the_box_edge(paper_study):
     for off, row in scan.iterrows():
         assert _inside_closed_box((row["x_mm"], row["y_mm"])) == (off == 0.0)
     setup, params = load(seat.athlete_files()[0])
-    x, y = (c / 1000 for c in free["cycle_shoulder_mm"])
+    x, y = (c / 1000 for c in free["push_shoulder_mm"])
     direct = cruise.cruise(setup, params, x, y).at()["v_mean_m_s"]
     assert v.loc[0.0] == pytest.approx(direct, rel=1e-9)
 
@@ -157,9 +157,9 @@ def test_recovery_values_and_band_come_from_the_measurements(paper_study):
 def test_texts_quote_the_results(paper_study):
     t = seat.texts(paper_study)
     free, wt = paper_study.free[0], paper_study.wheel_top[0]
-    assert t["n_cycle_edge"] == str(int(free["cycle_at_box_edge"]))
-    assert t["cyc_v"] == f"{free['cycle_v_mean_m_s']:.2f}"
-    assert t["wt_v"] == f"{wt['cycle_v_mean_m_s']:.2f}"
+    assert t["n_cycle_edge"] == str(int(free["push_at_edge"]))
+    assert t["cyc_v"] == f"{free['push_v_mean_m_s']:.2f}"
+    assert t["wt_v"] == f"{wt['push_v_mean_m_s']:.2f}"
     assert seat.table(paper_study).shape[0] == 1
 
 

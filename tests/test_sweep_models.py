@@ -46,7 +46,7 @@ def _close(a, b):
 
 def test_cycle_key_equals_the_model_functions_called_directly(paper_athlete, both):
     setup, params = paper_athlete
-    cyc = both["cycle"]
+    cyc = both["push"]
     sx, sy = (v / 1000 for v in setup.seat.shoulder_mm)
     direct = cruise.cruise(setup, params, sx, sy).at()
     assert cyc["at_shoulder"]["shoulder_mm"] == list(setup.seat.shoulder_mm)
@@ -60,13 +60,13 @@ def test_cycle_key_equals_the_model_functions_called_directly(paper_athlete, bot
     opt = push_seat.optimise(setup, params, steps_mm=(50.0, 10.0), refine=False)
     assert cyc["optimum"]["shoulder_mm"] == pytest.approx(opt["shoulder_mm"], abs=1e-6)
     _close(cyc["optimum"]["v_mean_m_s"], opt["v_mean_m_s"])
-    assert cyc["optimum"]["at_box_edge"] is opt["at_box_edge"]
+    assert cyc["optimum"]["at_edge"] is opt["at_edge"]
     px, py = (v / 1000 for v in setup.seat.pelvis_mm)
     race = push_sprint.simulate(setup, params, px, py)
     assert race.ok
-    for key in ("t_100m_s", "v_end_m_s", "push_frequency_hz"):
+    for key in ("t_100m_s", "v_finish_m_s", "push_frequency_hz"):
         _close(cyc["sprint"][key], race.summary[key])
-    assert cyc["sprint"]["cycles"] == race.summary["cycles"]
+    assert cyc["sprint"]["pushes"] == race.summary["pushes"]
     assert cyc["sprint_optimised"] is False
 
 
@@ -77,33 +77,33 @@ def test_paper_column_of_the_comparison_is_the_paper_models_numbers(paper_athlet
     _close(both["long"]["seat"]["v_max_m_s"], v)
     # one push per wheel revolution: v / (pi D_wheel)
     d_m = 3.141592653589793 * setup.chair.wheel_diameter_mm / 1000
-    _close(both["cycle"]["paper_model"]["seat_push_frequency_hz"], v / d_m)
+    _close(both["push"]["paper_model"]["seat_push_frequency_hz"], v / d_m)
     assert resistance.cycle_distance_m(setup) == pytest.approx(d_m)
-    md = markdown.report_markdown(both, "cycle")
+    md = markdown.report_markdown(both, "push")
     assert md.splitlines()[0] == "| quantity | paper model | push-recovery model |"
-    assert f"{v:.3f}" in md and f"{both['cycle']['at_shoulder']['v_mean_m_s']:.3f}" in md
+    assert f"{v:.3f}" in md and f"{both['push']['at_shoulder']['v_mean_m_s']:.3f}" in md
     assert "pelvis search is not run" in md
 
 
 def test_paper_model_alone_is_the_both_result_without_its_cycle_key(paper_athlete, both):
     paper = athlete_result(*paper_athlete, quick=True, model="paper")
-    assert models_of(paper) == ("paper",) and models_of(both) == ("paper", "cycle")
+    assert models_of(paper) == ("paper",) and models_of(both) == ("paper", "push")
     assert io.canonical_json(paper) == io.canonical_json(
-        {k: v for k, v in both.items() if k != "cycle"})
+        {k: v for k, v in both.items() if k != "push"})
     row = tables.summary_row(paper)
     assert not any(k.startswith("cycle_") for k in row)
-    cycle_row = tables.summary_row(both)
-    assert cycle_row["cycle_best_v_mean_m_s"] == both["cycle"]["optimum"]["v_mean_m_s"]
-    assert {k: cycle_row[k] for k in row} == row
+    push_row = tables.summary_row(both)
+    assert push_row["push_best_v_mean_m_s"] == both["push"]["optimum"]["v_mean_m_s"]
+    assert {k: push_row[k] for k in row} == row
 
 
 def test_cycle_model_alone_has_no_paper_keys_and_a_summary_row(paper_athlete):
-    cyc = athlete_result(*paper_athlete, quick=True, model="cycle")
-    assert models_of(cyc) == ("cycle",) and "long" not in cyc and "sprint" not in cyc
-    assert "paper_model" not in cyc["cycle"]
+    cyc = athlete_result(*paper_athlete, quick=True, model="push")
+    assert models_of(cyc) == ("push",) and "long" not in cyc and "sprint" not in cyc
+    assert "paper_model" not in cyc["push"]
     row = tables.summary_row(cyc)
-    assert row["cycle_seat_v_mean_m_s"] == cyc["cycle"]["at_shoulder"]["v_mean_m_s"]
-    md = markdown.report_markdown(cyc, "cycle")
+    assert row["push_seat_v_mean_m_s"] == cyc["push"]["at_shoulder"]["v_mean_m_s"]
+    md = markdown.report_markdown(cyc, "push")
     assert md.splitlines()[0] == "| quantity | push-recovery model |"
     index = markdown.index_md([row], [], "literature", [])
     assert "push-recovery v_mean, best shoulder [m/s]" in index
@@ -112,9 +112,9 @@ def test_cycle_model_alone_has_no_paper_keys_and_a_summary_row(paper_athlete):
 def test_select_models_drops_the_other_models_cells_and_their_tags():
     tpl = nbformat.read(str(notebook.TEMPLATE), as_version=4)
     tagged = {m: [c.id for c in tpl.cells if f"model-{m}" in c.metadata.get("tags", [])]
-              for m in ("paper", "cycle")}
-    assert tagged["paper"] and tagged["cycle"]
-    for models in [("paper",), ("cycle",), ("paper", "cycle")]:
+              for m in ("paper", "push")}
+    assert tagged["paper"] and tagged["push"]
+    for models in [("paper",), ("push",), ("paper", "push")]:
         nb = nbformat.read(str(notebook.TEMPLATE), as_version=4)
         notebook.select_models(nb, models)
         ids = [c.id for c in nb.cells]
@@ -131,7 +131,7 @@ def test_bad_model_is_an_input_error_before_anything_runs(tmp_path, bad):
     with pytest.raises(InputError, match="--model"):
         sweep.run([str(tmp_path / "missing.yaml")], tmp_path / "out", model=bad, progress=False)
     assert not (tmp_path / "out").exists()
-    with pytest.raises(InputError, match="allowed paper, cycle, both"):
+    with pytest.raises(InputError, match="allowed paper, push, both"):
         athlete_result(*load(None, None), model=bad)
 
 
@@ -146,11 +146,11 @@ def test_bad_model_on_the_command_line_is_one_line_exit_2(tmp_path):
 
 @pytest.fixture(scope="module")
 def model_runs(tmp_path_factory):
-    """One small athlete swept with --model paper, without the flag (both), and --model cycle."""
+    """One small athlete swept with --model paper, without the flag (both), and --model push."""
     root = tmp_path_factory.mktemp("models")
     athlete_file(root, "ann", "Ann")
     runs, snaps = {}, {}
-    for model in ("paper", "default", "cycle"):
+    for model in ("paper", "default", "push"):
         flag = [] if model == "default" else ["--model", model]
         out = root / model
         runs[model] = rcmodel("sweep", "ann.yaml", "--out", out, "--quick", "--no-progress", *flag,
@@ -166,12 +166,12 @@ def test_sweep_results_per_model(model_runs):
     snaps = model_runs["snaps"]
     both = json.loads(snaps["default"]["ann.json"])
     paper = snaps["paper"]["ann.json"]
-    assert paper == io.canonical_json({k: v for k, v in both.items() if k != "cycle"}).encode()
-    cyc = json.loads(snaps["cycle"]["ann.json"])
-    assert cyc["cycle"] == {k: v for k, v in both["cycle"].items() if k != "paper_model"}
+    assert paper == io.canonical_json({k: v for k, v in both.items() if k != "push"}).encode()
+    cyc = json.loads(snaps["push"]["ann.json"])
+    assert cyc["push"] == {k: v for k, v in both["push"].items() if k != "paper_model"}
     header = {m: snaps[m]["summary.csv"].decode().splitlines()[0].split(",") for m in snaps}
     assert not any(c.startswith("cycle_") for c in header["paper"])
-    assert header["default"] == header["paper"] + tables.CYCLE_SUMMARY_COLUMNS
+    assert header["default"] == header["paper"] + tables.PUSH_SUMMARY_COLUMNS
 
 
 @pytest.mark.slow
@@ -184,7 +184,7 @@ def test_paper_report_has_no_cycle_cell_and_both_reports_show_the_cycle(model_ru
     paper_cells = [(c.id, c.source) for c in nbs["paper"].cells if c.id != "injected-parameters"]
     assert [(c.id, c.source) for c in nbs["default"].cells
             if (c.id, c.source) in paper_cells] == paper_cells
-    for m in ("default", "cycle"):
+    for m in ("default", "push"):
         figures = [o for c in nbs[m].cells if c.id == "cycle-speed" for o in c.outputs
                    if "application/vnd.plotly.v1+json" in o.get("data", {})]
         assert len(figures) == 1, m
@@ -194,6 +194,6 @@ def test_paper_report_has_no_cycle_cell_and_both_reports_show_the_cycle(model_ru
         assert not any(t.startswith("model-") for c in nb.cells for t in c.metadata.get("tags", []))
     tpl = nbformat.read(str(notebook.TEMPLATE), as_version=4)
     paper_only = [c.id for c in tpl.cells if "model-paper" in c.metadata.get("tags", [])]
-    assert paper_only and not any(i in ids["cycle"] for i in paper_only)
+    assert paper_only and not any(i in ids["push"] for i in paper_only)
     assert all(i in ids["default"] for i in paper_only)
     assert "push-recovery v_mean" in snaps["default"]["index.md"].decode()

@@ -249,10 +249,10 @@ def test_cycle_model_toggle_shows_the_push_recovery_cruise(app, paper):
     from rcmodel.model.push import cruise
 
     setup, params = paper
-    app.set(model="cycle", shoulder_y_mm=340)
+    app.set(model="push", shoulder_y_mm=340)
     expected = cruise.cruise(setup, params, 0.080, 0.340)
-    assert app.last["ok"] and app.last["model"] == "cycle"
+    assert app.last["ok"] and app.last["model"] == "push"
     assert f"v_mean = {float(expected.v_mean_m_s):.3f} m/s" in app.readout_text
-    assert "Cycle model" in app.fig_right.layout.title.text and len(app.fig_right.data) > 0
+    assert "Push–recovery model" in app.fig_right.layout.title.text and len(app.fig_right.data) > 0
     app.set(model="paper")
     assert app.readout_text.startswith("v_max = ")

@@ -10,7 +10,7 @@ start_rule: static            # sprint: first cycle from rest at uniform acceler
 velocity_scale: 1.0
 # Push-recovery ("cycle") model (rcmodel.model.pushcycle). Certainty codes of the research notes:
 # A = read in an abstract, D = derived from cited numbers, ASSUMPTION = no source value.
-cycle_arms: 2                         # both arms push in racing (the paper model is one arm's W)
+push_arms: 2                         # both arms push in racing (the paper model is one arm's W)
 hand_contact: grip                    # the hand only pushes; friction carries F_t
 grip_coefficient: 1.5                 # ASSUMPTION: no racing-glove value; skin on a grab rail 1.72 +- 0.16 dry, 1.42 +- 0.16 wet (Ergonomics 45:717, doi:10.1080/00140130210159247; A)
 out_of_plane_factor: 1.0              # off: Chenier et al. 2021 (Med Eng Phys 87:30) give 3-D forces but no out-of-plane share

@@ -17,7 +17,7 @@ energy_per: revolution
 arms: one
 shoulder_x: forward
 alpha_label: ours
-cycle_arms: 2
+push_arms: 2
 hand_contact: grip
 grip_coefficient: 1.5
 out_of_plane_factor: 1.0

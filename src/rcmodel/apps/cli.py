@@ -42,8 +42,9 @@ def _emit_json(obj) -> None:
     sys.stdout.write(json.dumps(io.canonical(obj, digits=None), indent=2) + "\n")
 
 
-def _number(name, lo, hi, unit):
-    """argparse type: a finite float within [lo, hi], with a one-line message naming the option."""
+def _number(name, lo, hi, unit, *, position=False):
+    """argparse type: a finite float within [lo, hi], with a one-line message naming the option;
+    a ``position`` [mm] is 0 or at least 1 mm from it (0.33 is metres, as in an athlete file)."""
     def parse(text):
         try:
             v = float(text)
@@ -52,6 +53,9 @@ def _number(name, lo, hi, unit):
         if not (math.isfinite(v) and lo <= v <= hi):
             raise argparse.ArgumentTypeError(
                 f"{name} = {show(text)[1:-1]}: allowed range {lo:g} to {hi:g} {unit}".rstrip())
+        if position and 0 < abs(v) < 1:
+            raise argparse.ArgumentTypeError(
+                f"{name} = {show(text)[1:-1]}: the unit is mm; a value below 1 looks like metres")
         return v
     return parse
 
@@ -63,7 +67,24 @@ def _common(p):
                    help="parameter set: literature (default), calibrated, paper-like, or a YAML file")
 
 
-POS_MM = _number("position", -1500, 1500, "mm")
+POS_MM = _number("position", -1500, 1500, "mm", position=True)
+
+
+def _model(allowed):
+    """argparse type of ``--model``: a family of :mod:`rcmodel.studies.families` (or ``both``);
+    the deprecated ``cycle`` is read as ``push`` with a one-line notice on stderr."""
+    def parse(text):
+        from rcmodel.studies import families
+
+        try:
+            return families.resolve(text, allowed=allowed)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    return parse
+
+
+MODEL_HELP = ("paper: the paper's model (one push per wheel revolution, constant speed); push: the "
+              "push-recovery model (pushes, recoveries, a speed that varies within the stroke)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -97,8 +118,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true")
-    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
-                   help="paper (default): the paper's model; cycle: the push-recovery model")
+    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+                   help=MODEL_HELP + " (default: paper)")
     p.set_defaults(func=cmd_long)
 
     p = sub.add_parser("map", help="v_max and cycle energy over a shoulder grid")
@@ -110,8 +131,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="speed of the energy column (default: the paper's optimal speed, "
                         f"{paper.LONG_FINE_V_MAX_M_S:g} m/s)")
     p.add_argument("--csv", metavar="FILE|-", default="-")
-    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
-                   help="paper (default): v_max and W; cycle: the push-recovery model's cycle")
+    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+                   help="paper: v_max and the cycle energy W; push: the push-recovery model's "
+                        "cruising stroke (default: paper)")
     p.set_defaults(func=cmd_map)
     p = sub.add_parser("calibrate", help="fit named unknowns to the paper's numbers")
     _common(p)
@@ -160,15 +182,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
                    help="run the reports on a Dask cluster (dask.distributed) instead of --jobs "
                         "local processes; files are still written here (README: Sweeps on a cluster)")
-    p.add_argument("--model", choices=("paper", "cycle", "both"), default="both",
+    p.add_argument("--model", type=_model(("paper", "push", "both")), default="both",
                    help="race models in the reports: both (default: the paper's beside the "
-                        "push-recovery model), paper (the paper's alone), cycle")
+                        "push-recovery model), paper (the paper's alone), push (the push-recovery "
+                        "model alone)")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("sprint", help="sprint model: a race from rest at a pelvis, or the optimum")
     _common(p)
-    p.add_argument("--model", choices=("paper", "cycle"), default="paper",
-                   help="paper: one constant speed per wheel revolution (default); cycle: pushes "
-                        "and recoveries with the continuous dynamics")
+    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+                   help=MODEL_HELP + " (default: paper)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--pelvis-mm", nargs=2, type=POS_MM, metavar=("X", "Y"),
                    help="pelvis relative to the rear axle (X backwards, as in the Annex; "
@@ -180,7 +202,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model cycle: "
+    p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model push: "
                    "the speed trace (time_s, distance_m, speed_m_s, phase)")
     p.set_defaults(func=cmd_sprint)
     return parser
@@ -227,85 +249,51 @@ def cmd_cycle(args) -> int:
 
 
 def cmd_long(args) -> int:
-    from rcmodel.model.paper import longdist
+    from rcmodel.model import search
+    from rcmodel.studies import families
 
     setup, params = load(args.athlete, args.params)
-    if args.model == "cycle":
-        return _long_cycle(args, setup, params)
+    fam = families.get(args.model)
     if args.optimise:
-        opt = longdist.optimise(setup, params, steps_mm=tuple(args.step_mm))
-        best = opt.refined
-        out = longdist.at_shoulder(setup, params, best["shoulder_mm"][0] / 1000,
-                                   best["shoulder_mm"][1] / 1000)
-        out.update({"coarse": opt.coarse, "fine": opt.fine, "refined": opt.refined})
+        if fam.optimise_cost is not None:
+            box = search.SHOULDER_BOX_MM
+            search.check_work("--step-mm", " ".join(f"{v:g}" for v in args.step_mm),
+                              search.search_positions(box["x"], box["y"], tuple(args.step_mm)),
+                              *fam.optimise_cost)
+        out = fam.long_optimise(setup, params, tuple(args.step_mm))
     else:
-        x, y = (v / 1000 for v in args.shoulder_mm)
-        out = longdist.at_shoulder(setup, params, x, y)
-    out.update({"athlete": setup.name, "params": params.name})
+        out = fam.long_at(setup, params, list(args.shoulder_mm))
+    out.update({**fam.json_tag, "athlete": setup.name, "params": params.name})
     if args.json:
         _emit_json(out)
     else:
-        msg = f" ({longdist.REASONS[out['reason']]})" if out["reason"] else ""
-        print(f"v_max = {out['v_max_m_s']:.3f} m/s at shoulder {out['shoulder_mm']} mm{msg}")
+        print(fam.long_line(out, args.optimise))
     return 0
 
 
 def cmd_map(args) -> int:
     from rcmodel.model import search
+    from rcmodel.model.body import kinematics
     from rcmodel.model.paper import longdist
+    from rcmodel.studies import families
 
     setup, params = load(args.athlete, args.params)
     for name, (a, b) in (("--x-mm", args.x_mm), ("--y-mm", args.y_mm)):
         if not a < b:
             raise InputError(f"{name} = {a:g} {b:g}: needs A < B")
-    from rcmodel.model.body import kinematics
-
+    fam = families.get(args.model)
     n = search.grid_size(*args.x_mm, args.step_mm) * search.grid_size(*args.y_mm, args.step_mm)
     search.check_work("--step-mm", f"{args.step_mm:g}", n, kinematics.ALPHA_DEG.size, "alpha steps")
+    search.check_work("--step-mm", f"{args.step_mm:g}", n, *fam.map_cost)
     xs = search.grid_mm(*args.x_mm, args.step_mm)
     ys = search.grid_mm(*args.y_mm, args.step_mm)
-    if args.model == "cycle":
+    if fam.name == "push":
         from rcmodel.model.push import seat as push_seat
 
-        search.check_work("--step-mm", f"{args.step_mm:g}", n, *_CYCLE_COST)
         _emit_table(push_seat.cruise_map(setup, params, xs, ys).to_frame().round(6), args.csv)
         return 0
     m = longdist.speed_map(setup, params, xs, ys, speed_m_s=args.speed_m_s)
     _emit_text(m.to_csv(), args.csv)
-    return 0
-
-
-#: Work per position of the cycle model (bound of search.check_work): ~24 speeds x 720 points.
-_CYCLE_COST = (24 * 720, "hand-force evaluations: ~24 speeds x 720 half-degree points")
-
-
-def _long_cycle(args, setup, params) -> int:
-    """``long --model cycle``: the push-recovery model's cruising cycle (rcmodel.model.push.cruise)."""
-    from rcmodel.model import search
-    from rcmodel.model.paper import longdist
-    from rcmodel.model.push import cruise
-    from rcmodel.model.push import seat as push_seat
-
-    if args.optimise:
-        box = longdist.SEARCH_BOX_MM
-        search.check_work("--step-mm", " ".join(f"{v:g}" for v in args.step_mm),
-                          search.search_positions(box["x"], box["y"], tuple(args.step_mm)),
-                          *_CYCLE_COST)
-        out = push_seat.optimise(setup, params, steps_mm=tuple(args.step_mm))
-    else:
-        x, y = (v / 1000 for v in args.shoulder_mm)
-        out = {"shoulder_mm": list(args.shoulder_mm),
-               **cruise.cruise(setup, params, x, y).at()}
-    out.update({"model": "cycle", "athlete": setup.name, "params": params.name})
-    if args.json:
-        _emit_json(out)
-    elif args.optimise:
-        edge = " (at the edge of the search box)" if out["at_box_edge"] else ""
-        print(f"v_mean = {out['v_mean_m_s']:.3f} m/s at shoulder {out['shoulder_mm']} mm{edge}")
-    else:
-        print(f"v_mean = {out['v_mean_m_s']:.3f} m/s, {out['push_frequency_hz']:.2f} Hz, push "
-              f"{out['relative_push_time']:.0%} of the cycle, catch {out['catch_deg']:g} deg, "
-              f"release {out['release_deg']:g} deg at shoulder {out['shoulder_mm']} mm")
     return 0
 
 
@@ -408,8 +396,8 @@ def cmd_sprint(args) -> int:
     setup, params = load(args.athlete, args.params)
     if args.pelvis_mm is None:
         args.pelvis_mm = list(setup.seat.pelvis_mm)
-    if args.model == "cycle":
-        return _sprint_cycle(args, setup, params)
+    if args.model == "push":
+        return _sprint_push(args, setup, params)
     extra = {}
     if args.optimise:
         opt = sprint.optimise(setup, params, steps_mm=tuple(args.step_mm),
@@ -440,8 +428,8 @@ def cmd_sprint(args) -> int:
     return 0
 
 
-def _sprint_cycle(args, setup, params) -> int:
-    """``sprint --model cycle``: the push-recovery race (:mod:`rcmodel.model.push.sprint`)."""
+def _sprint_push(args, setup, params) -> int:
+    """``sprint --model push``: the push-recovery race (:mod:`rcmodel.model.push.sprint`)."""
     from rcmodel.model.push import sprint as push_sprint
 
     if args.optimise:
@@ -458,15 +446,15 @@ def _sprint_cycle(args, setup, params) -> int:
         return 2
     out = res.to_dict()
     if opt is not None:
-        out.update({k: opt[k] for k in ("coarse", "fine", "search_box_mm", "at_box_edge")})
-    out.update({"model": "cycle", "athlete": setup.name, "params": params.name})
+        out.update({k: opt[k] for k in ("coarse", "fine", "search_box_mm", "at_edge")})
+    out.update({"model": "push", "athlete": setup.name, "params": params.name})
     if args.csv:
         _emit_table(res.trace_csv(), args.csv)
     if args.json:
         _emit_json(out)
     elif args.csv != "-":
-        print(f"{args.distance_m:g} m in {out['t_s']:.3f} s, v_end {out['v_end_m_s']:.3f} m/s, "
-              f"{out['cycles']} pushes at {out['push_frequency_hz']:.2f} Hz, pelvis "
+        print(f"{args.distance_m:g} m in {out['t_s']:.3f} s, v_finish {out['v_finish_m_s']:.3f} m/s, "
+              f"{out['pushes']} pushes at {out['push_frequency_hz']:.2f} Hz, pelvis "
               f"{out['pelvis_mm']} mm (push-recovery model)")
     return 0
 
@@ -496,6 +484,17 @@ def _check_work(args) -> None:
                       search.MAX_SPRINT_WORK)
 
 
+def _announce_defaults(args) -> None:
+    """One line on stderr naming the fields of --athlete taken from the paper's dataset."""
+    if getattr(args, "athlete", None) is None:
+        return
+    from rcmodel.inputs import origins
+
+    note = origins.defaults_note(load(args.athlete, getattr(args, "params", None))[0], args.athlete)
+    if note:
+        print(f"rcmodel {args.command}: note: {note}", file=sys.stderr)
+
+
 def _check_outputs(args) -> None:
     """Refuse, before any work, an output file that cannot be written (rcmodel.io.check_writable)."""
     if args.command == "sweep":
@@ -515,6 +514,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         _check_outputs(args)
+        _announce_defaults(args)
         _check_work(args)
         return args.func(args)
     except InputError as exc:

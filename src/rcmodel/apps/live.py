@@ -159,7 +159,7 @@ def compute_long(setup, params, state) -> dict:
     res = longdist.max_speed(setup, params, x_m, y_m, workers=1)
     v, reason = float(res.v_max_m_s), str(res.reason)
     result = cycle.evaluate(setup, params, x_m, y_m, v)
-    out = {"v_max_m_s": v, "reason": reason, "cycle": result,
+    out = {"v_max_m_s": v, "reason": reason, "energy": result,
            "contact_deg": result.contact_deg, "shoulder_mm": (state["shoulder_x_mm"],
                                                                state["shoulder_y_mm"])}
     where = f"shoulder ({state['shoulder_x_mm']:.0f}, {state['shoulder_y_mm']:.0f}) mm"
@@ -171,32 +171,32 @@ def compute_long(setup, params, state) -> dict:
 
 
 #: The long-distance models of the app's model toggle.
-MODELS = {"paper": "Paper model", "cycle": "Cycle model"}
+MODELS = {"paper": "Paper model", "push": "Push–recovery model"}
 
 
-def compute_cycle(setup, params, state) -> dict:
+def compute_push(setup, params, state) -> dict:
     """Long distance with the push-recovery model (:func:`rcmodel.model.push.cruise.cruise`).
 
-    The mean cruising speed of a periodic push + recovery cycle at the slider shoulder, with the
-    speed trace of one cycle.
+    The mean cruising speed of a periodic stroke (push + recovery) at the slider shoulder, with
+    the speed trace of one stroke.
     """
     x_mm, y_mm = state["shoulder_x_mm"], state["shoulder_y_mm"]
     res = cruise.cruise(setup, params, x_mm / 1000.0, y_mm / 1000.0, trace=True)
-    out = {"model": "cycle", "cruise": res, "v_max_m_s": float(res.v_mean_m_s),
+    out = {"model": "push", "cruise": res, "v_max_m_s": float(res.v_mean_m_s),
            "shoulder_mm": (x_mm, y_mm)}
     reason = str(res.reason)
     if reason:
         message = REASONS.get(reason, reason)
-        out.update(ok=False, message=f"shoulder ({x_mm:.0f}, {y_mm:.0f}) mm: {message} (cycle model)")
+        out.update(ok=False, message=f"shoulder ({x_mm:.0f}, {y_mm:.0f}) mm: {message} (push–recovery model)")
     else:
         out["ok"] = True
     return out
 
 
-def _cycle_readout(result) -> str:
+def _push_readout(result) -> str:
     c = result["cruise"]
     v = float(c.v_mean_m_s)
-    return (f"cycle model: v_mean = {v:.3f} m/s ({v * 3.6:.1f} km/h) at shoulder "
+    return (f"push–recovery model: v_mean = {v:.3f} m/s ({v * 3.6:.1f} km/h) at shoulder "
             f"({result['shoulder_mm'][0]:.0f}, {result['shoulder_mm'][1]:.0f}) mm; "
             f"{float(c.push_frequency_hz):.2f} pushes/s (push {float(c.push_time_s) * 1000:.0f} ms"
             f" + recovery {float(c.recovery_time_s) * 1000:.0f} ms); catch "
@@ -210,13 +210,13 @@ def readout(result: dict) -> str:
         return f"⚠ {result.get('message') or 'no result'}"
     if result["mode"] == "sprint":
         return _sprint_readout(result)
-    if result.get("model") == "cycle":
-        return _cycle_readout(result)
+    if result.get("model") == "push":
+        return _push_readout(result)
     v = result["v_max_m_s"]
     runs = ", ".join(f"{a:.0f}–{b:.0f}°" for a, b in result["contact_deg"]) or "none"
     return (f"v_max = {v:.3f} m/s ({v * 3.6:.1f} km/h) at shoulder "
             f"({result['shoulder_mm'][0]:.0f}, {result['shoulder_mm'][1]:.0f}) mm; "
-            f"W = {result['cycle'].energy_J:.2f} J per push cycle; contact {runs}")
+            f"W = {result['energy'].energy_J:.2f} J per push cycle; contact {runs}")
 
 
 def compute_sprint(setup, params, state) -> dict:
@@ -265,17 +265,17 @@ def _message_figure(text: str):
     return fig
 
 
-def figures_cycle(result):
-    """(workspace, speed within one cycle) for a cycle-model result (no figure: ``None``s)."""
-    from rcmodel.figures.pushcycle import cycle_speed
+def figures_push(result):
+    """(workspace, speed within one stroke) for a push-model result (no figure: ``None``s)."""
+    from rcmodel.figures.pushcycle import stroke_speed
 
     x, y = result["shoulder_mm"]
     left = _figures.workspace(result["setup"], shoulder_mm=(x, y),
                               inc_form=result["params"].inc_form)
     c = result["cruise"]
     if not result.get("ok") or c.trace is None or len(c.trace) == 0:
-        return left, _message_figure(result.get("message", "no cycle"))
-    right = cycle_speed(c.trace, title=(f"Cycle model: speed within one push + recovery cycle, "
+        return left, _message_figure(result.get("message", "no stroke"))
+    right = stroke_speed(c.trace, title=(f"Push–recovery model: speed within one stroke (push + recovery), "
                                         f"v_mean = {float(c.v_mean_m_s):.2f} m/s"))
     return left, right
 

@@ -28,9 +28,9 @@ Reruns are byte-identical (canonical JSON, normalised notebooks) and no output h
 path: the kernel runs in ``DIR``, and the report names the athlete file relative to it.
 
 ``--model both`` (default) runs the paper's models and the push-recovery model (result key
-``cycle``, :func:`rcmodel.studies.athlete.cycle_result`); ``--model paper`` the paper's alone, the
+``cycle``, :func:`rcmodel.studies.athlete.push_result`); ``--model paper`` the paper's alone, the
 report as it was before the push-recovery model (the template's ``model-cycle`` cells are dropped,
-:func:`rcmodel.report.notebook.select_models`); ``--model cycle`` the push-recovery model alone.
+:func:`rcmodel.report.notebook.select_models`); ``--model push`` the push-recovery model alone.
 
 ``--grid FIELD=START:STOP:STEP`` (:mod:`rcmodel.studies.grid`) computes each grid point directly
 (no notebook per point) and writes ``<slug>-grid.csv``, ``.json``, a book page ``<slug>-grid.md``
@@ -53,13 +53,13 @@ from pathlib import Path
 from rcmodel import __version__
 from rcmodel.apps import executors
 from rcmodel.errors import InputError, one_line
-from rcmodel.inputs import safeyaml
+from rcmodel.inputs import origins, safeyaml
 from rcmodel.inputs.config import PARAMETERS_DIR, Params, Setup
 from rcmodel.io import canonical, canonical_json, commit_files
 from rcmodel.report import kernel, markdown, notebook, tables
 from rcmodel.report.names import unique_slugs
 from rcmodel.studies.athlete import MODELS, athlete_result, models_of
-from rcmodel.studies.grid import Grid, grid_points, parse_grid
+from rcmodel.studies.grid import Grid, check_values, grid_points, parse_grids
 
 #: An absolute path in a message (its folders, then its last part).
 _ABSOLUTE = re.compile(r"(?<![\w.])((?:/[^/\s:'\"]+)*/)([^/\s:'\"]+)")
@@ -307,9 +307,9 @@ def run(files: list[str], out_dir: str | Path, *, jobs: int = 1, params: str | N
     if model not in MODELS:
         raise InputError(f"--model = {str(model)[:40]!r}: allowed {', '.join(MODELS)}")
     p = Params.load(params)
-    parsed = [parse_grid(g) for g in grids or []]
+    parsed = parse_grids(list(grids or []))
     if parsed:  # a value outside a field's range is a bad argument, whatever the athlete
-        grid_points(Setup.from_yaml(), parsed)
+        check_values(parsed)
     tpl = None if parsed else _check_template(template)
     # the executor first: an unreachable scheduler then leaves no --out folder behind
     executor = executors.make_executor(jobs, scheduler)
@@ -319,6 +319,10 @@ def run(files: list[str], out_dir: str | Path, *, jobs: int = 1, params: str | N
         executors.close(executor)
         raise
     all_jobs = prepare_jobs(list(files), p)
+    for j in all_jobs:  # nothing silent: the fields a file leaves to the paper's dataset
+        note = origins.defaults_note(j.setup, j.file) if j.setup is not None else None
+        if note:
+            _say(f"{prog}: note: {note}")
     if parsed:
         return _run_grid(all_jobs, out, parsed, p, executor=executor, quick=quick,
                          progress=progress, prog=prog, model=model)
@@ -397,7 +401,7 @@ def write_summary(jobs: list[Job], outcomes: list[Outcome], out: Path, params: P
         row.update({"report": f"{j.slug}.ipynb", "status": status, "file": Path(j.file).name})
         rows.append(row)
     columns = tables.SUMMARY_COLUMNS + [c for c in tables.SPRINT_SUMMARY_COLUMNS
-                                        + tables.CYCLE_SUMMARY_COLUMNS
+                                        + tables.PUSH_SUMMARY_COLUMNS
                                         if any(c in r for r in rows)]
     grids = sorted(g.name for g in out.glob("*-grid.md"))
     failures = [_ABSOLUTE.sub(r"\2", f) for f in failures]  # no machine paths in the page
@@ -460,7 +464,7 @@ def _run_grid(all_jobs, out, grids, p, *, executor, quick, progress, prog,
         if not mine or not all(o.ok for _, o in mine):
             continue  # a partial grid is never written over a previous complete one
         rows = [tables.grid_row(pj.grid_values, o.result) for pj, o in mine]
-        written += write_grid(j, rows, labels, out, p, quick=quick, specs=[g.spec for g in grids],
+        written += write_grid(j, rows, labels, out, p, quick=quick, specs=list(dict.fromkeys(g.spec for g in grids)),
                               model=model)
     ordered = errors + [results[k] for k in range(len(points))]
     return SweepReport(all_jobs, ordered, written)

@@ -15,7 +15,7 @@ Structure (testable without a browser)
     the model part of a slider change, no widgets involved: a validated ``Setup.replace`` copy of
     the chosen athlete file, then :func:`rcmodel.model.paper.longdist.max_speed` and
     :func:`rcmodel.model.paper.cycle.evaluate` (long distance, paper model),
-    :func:`rcmodel.model.push.cruise.cruise` (long distance, cycle model: the push + recovery
+    :func:`rcmodel.model.push.cruise.cruise` (long distance, push model: the push + recovery
     cycle, about 0.3 s) or :func:`rcmodel.model.paper.sprint.simulate` (sprint). It never raises for
     bad input: an :class:`rcmodel.errors.InputError`, or a hand that cannot
     hold the rim, comes back as ``{"ok": False, "message": ...}``. ``result["model_ms"]`` is the
@@ -88,11 +88,11 @@ from rcmodel.apps.live import (
     SliderSpec,
     athlete_files,
     changes_from_state,
-    compute_cycle,
     compute_long,
+    compute_push,
     compute_sprint,
     figure_output,
-    figures_cycle,
+    figures_push,
     figures_sprint,
     in_voila,
     live_session,
@@ -268,8 +268,8 @@ class App:
                 if state.get("torso_rule") is None:
                     state = {**state, "torso_rule": params.torso_rule}
                 out.update(compute_sprint(setup, params, state))
-            elif state.get("model") == "cycle":
-                out.update(compute_cycle(setup, params, state))
+            elif state.get("model") == "push":
+                out.update(compute_push(setup, params, state))
             else:
                 out.update(compute_long(setup, params, state))
         except InputError as exc:
@@ -297,13 +297,13 @@ class App:
             return None, None
         if result["mode"] == "sprint":
             left, right = figures_sprint(result)
-        elif result.get("model") == "cycle":
-            left, right = figures_cycle(result)
+        elif result.get("model") == "push":
+            left, right = figures_push(result)
         else:
             x, y = result["shoulder_mm"]
             left = _figures.workspace(setup, shoulder_mm=(x, y),
                                       inc_form=result["params"].inc_form)
-            c = result["cycle"]
+            c = result["energy"]
             right = _figures.energy_vs_alpha(c, title=(
                 f"Energy of one push cycle at v_max = {c.v_m_s:.2f} m/s: W = {c.energy_J:.1f} J"))
         for fig, (wd, ht) in ((left, self.LEFT_SIZE), (right, self.RIGHT_SIZE)):

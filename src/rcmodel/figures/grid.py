@@ -22,7 +22,7 @@ def grid_figure(rows: list[dict], labels: list[str], *, title: str | None = None
     """
     x_label, others = labels[0], labels[1:]
     has_sprint = any(r.get("best_t_100m_s") is not None for r in rows)
-    has_cycle = any(r.get("cycle_best_v_mean_m_s") is not None for r in rows)
+    has_push = any(r.get("push_best_v_mean_m_s") is not None for r in rows)
     cols = 2 if has_sprint else 1
     fig = make_subplots(rows=1, cols=cols, subplot_titles=(
         ("Long distance: maximal cruising speed", "Sprint: 100 m time") if has_sprint else None))
@@ -32,9 +32,9 @@ def grid_figure(rows: list[dict], labels: list[str], *, title: str | None = None
     has_paper = any(r.get("best_v_max_m_s") is not None for r in rows)
     # (column, legend label, dash, panel): solid/dotted the paper's, dashed/dash-dotted the cycle's
     series = [(f"{kind}_v_max_m_s", f"{kind} shoulder", dash, 1)
-              for kind, dash in (("best", None), ("seat", "dot")) if has_paper or not has_cycle]
+              for kind, dash in (("best", None), ("seat", "dot")) if has_paper or not has_push]
     series += [(f"cycle_{kind}_v_mean_m_s", f"push-recovery, {kind} shoulder", dash, 1)
-               for kind, dash in (("best", "dash"), ("seat", "dashdot")) if has_cycle]
+               for kind, dash in (("best", "dash"), ("seat", "dashdot")) if has_push]
     series += [(f"{kind}_t_100m_s", f"{kind} pelvis", dash, 2)
                for kind, dash in (("best", None), ("seat", "dot")) if has_sprint]
     for i, (key, members) in enumerate(groups.items()):
@@ -49,8 +49,8 @@ def grid_figure(rows: list[dict], labels: list[str], *, title: str | None = None
                 line={"color": colour, "dash": dash}), row=1, col=col)
     for c in range(1, cols + 1):
         fig.update_xaxes(title_text=x_label, row=1, col=c)
-    fig.update_yaxes(title_text="v_max, push-recovery v_mean [m/s]" if has_cycle and has_paper
-                     else "v_mean [m/s]" if has_cycle else "v_max [m/s]", row=1, col=1)
+    fig.update_yaxes(title_text="v_max, push-recovery v_mean [m/s]" if has_push and has_paper
+                     else "v_mean [m/s]" if has_push else "v_max [m/s]", row=1, col=1)
     if has_sprint:
         fig.update_yaxes(title_text="100 m time [s]", row=1, col=2)
     fig.update_layout(title=html.escape(title or f"Parameter sweep over {', '.join(labels)}"),

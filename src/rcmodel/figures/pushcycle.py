@@ -14,10 +14,10 @@ from rcmodel.figures.sprint import speed_curve
 from rcmodel.studies import cycle_validation
 
 PHASE_COLOURS = {"push": "#d62728", "recovery": "#1f77b4"}
-MODEL_COLOURS = {"paper": "#7f7f7f", "cycle": "#000000"}
+MODEL_COLOURS = {"paper": "#7f7f7f", "push": "#000000"}
 
 
-def cycle_speed(trace, *, v_paper_m_s=None, title=None) -> go.Figure:
+def stroke_speed(trace, *, v_paper_m_s=None, title=None) -> go.Figure:
     """Speed within one cruising cycle, coloured by phase (push, recovery).
 
     ``trace`` is a DataFrame with ``time_s``, ``speed_m_s`` and ``phase``; ``v_paper_m_s`` draws the
@@ -66,7 +66,7 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
     speed, so each is a horizontal band (mean +- SD, its range, or a single value +-15 %,
     :func:`rcmodel.studies.cycle_validation.spread_bounds`) across the plot.
     """
-    panels = (("catch_deg", "catch [deg]"), ("release_deg", "release [deg]"),
+    panels = (("catch_deg", "catch α [deg]"), ("release_deg", "release α [deg]"),
               ("push_frequency_hz", "push frequency [Hz]"))
     fig = make_subplots(rows=1, cols=3, subplot_titles=[p[1] for p in panels],
                         horizontal_spacing=0.08)
@@ -94,7 +94,7 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
     return fig
 
 
-def seat_maps(paper_map, cycle_map, *, paper_best_mm=None, cycle_best_mm=None,
+def seat_maps(paper_map, push_map, *, paper_best_mm=None, push_best_mm=None,
               title=None) -> go.Figure:
     """The two models' cruising-speed maps over the shoulder, side by side, one colour scale.
 
@@ -109,11 +109,11 @@ def seat_maps(paper_map, cycle_map, *, paper_best_mm=None, cycle_best_mm=None,
         return np.asarray(getattr(m, "v_max_m_s", None) if hasattr(m, "v_max_m_s")
                           else m.v_mean_m_s, float)
 
-    z_all = np.concatenate([np.ravel(speeds(paper_map)), np.ravel(speeds(cycle_map))])
+    z_all = np.concatenate([np.ravel(speeds(paper_map)), np.ravel(speeds(push_map))])
     z_all = z_all[np.isfinite(z_all) & (z_all > 0)]
     zmin = float(np.percentile(z_all, 5)) if z_all.size else None
     zmax = float(z_all.max()) if z_all.size else None
-    for col, (m, best) in enumerate(((paper_map, paper_best_mm), (cycle_map, cycle_best_mm)), 1):
+    for col, (m, best) in enumerate(((paper_map, paper_best_mm), (push_map, push_best_mm)), 1):
         fig.add_trace(go.Heatmap(x=m.x_mm, y=m.y_mm, z=np.round(speeds(m), 4),
                                  colorscale="Viridis", zmin=zmin, zmax=zmax,
                                  showscale=col == 2, colorbar={"title": "m/s"},
@@ -133,15 +133,15 @@ def seat_maps(paper_map, cycle_map, *, paper_best_mm=None, cycle_best_mm=None,
     return fig
 
 
-def sprint_curves(cycle_result, paper_result=None, reference=None, *, title=None) -> go.Figure:
+def sprint_curves(push_result, paper_result=None, reference=None, *, title=None) -> go.Figure:
     """The push-recovery model's continuous sprint curve, the paper model's and the race data.
 
-    ``cycle_result`` is :class:`rcmodel.model.push.sprint.PushSprintResult` (drawn by
+    ``push_result`` is :class:`rcmodel.model.push.sprint.PushSprintResult` (drawn by
     :func:`rcmodel.figures.sprint.speed_curve` with the race data); ``paper_result`` a
     :class:`rcmodel.model.paper.sprint.SprintResult` added as a dashed grey line.
     """
-    fig = speed_curve(cycle_result, reference=reference, title=title or (
-        f"{cycle_result.distance_m:g} m from rest: the push–recovery model (black, every sample) "
+    fig = speed_curve(push_result, reference=reference, title=title or (
+        f"{push_result.distance_m:g} m from rest: the push–recovery model (black, every sample) "
         "and the paper model (dashed)"))
     if paper_result is not None:
         tr = paper_result.trace()
@@ -153,7 +153,7 @@ def sprint_curves(cycle_result, paper_result=None, reference=None, *, title=None
                                  legendgroup="paper"), row=1, col=1)
         fig.add_trace(go.Scatter(x=tr["distance_m"], y=tr["v_m_s"], mode="lines", name=name,
                                  line=line, legendgroup="paper", showlegend=False), row=1, col=2)
-        t_end = max(float(s["t_s"]), float(cycle_result.summary["t_s"]))
+        t_end = max(float(s["t_s"]), float(push_result.summary["t_s"]))
         fig.update_xaxes(range=[0, 1.05 * t_end], row=1, col=1)
     return fig
 
@@ -161,7 +161,7 @@ def sprint_curves(cycle_result, paper_result=None, reference=None, *, title=None
 def validation_ratios(table, *, title=None) -> go.Figure:
     """Model / measured for each measured value with a number, both models, log axis.
 
-    ``table`` is :func:`rcmodel.studies.cycle_validation.cycle_table`. The green bar is the
+    ``table`` is :func:`rcmodel.studies.cycle_validation.push_table`. The green bar is the
     measured spread (mean +- SD or range) on the same scale; 1 is perfect agreement.
     """
     t = table[np.isfinite(table["measured_value"]) | np.isfinite(table["measured_low"])].copy()
@@ -175,10 +175,10 @@ def validation_ratios(table, *, title=None) -> go.Figure:
     fig.add_trace(go.Bar(y=labels, x=np.where(np.isfinite(hi - lo), hi - lo, 0), base=lo,
                          orientation="h", marker_color="rgba(44,160,44,0.3)",
                          name="measured spread"))
-    for name, sym in (("paper", "diamond"), ("cycle", "circle")):
+    for name, sym in (("paper", "diamond"), ("push", "circle")):
         fig.add_trace(go.Scatter(y=labels, x=t[f"{name}_model"].to_numpy() / ref, mode="markers",
                                  marker={"symbol": sym, "size": 11, "color": MODEL_COLOURS[name]},
-                                 name={"paper": "paper model", "cycle": "push-recovery model"}[
+                                 name={"paper": "paper model", "push": "push-recovery model"}[
                                      name]))
     fig.add_vline(x=1, line={"color": "#2ca02c"})
     fig.update_layout(template="plotly_white", height=110 + 34 * len(labels),

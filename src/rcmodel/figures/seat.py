@@ -38,8 +38,8 @@ def seat_optima(free, wheel_top, scans, *, title=None) -> go.Figure:
                       annotation_text=f"top of the wheel ({top:.0f} mm)",
                       annotation_position="top left")
     marks = (("paper", "paper_shoulder_mm", "square-open"),
-             ("cycle", "cycle_shoulder_mm", "circle"),
-             ("cycle + wheel_top", "cycle_shoulder_mm", "diamond"))
+             ("push", "push_shoulder_mm", "circle"),
+             ("cycle + wheel_top", "push_shoulder_mm", "diamond"))
     for i, (f, w) in enumerate(zip(free, wheel_top, strict=True)):
         c = _colour(i)
         for (label, key, symbol), row in zip(marks, (f, f, w), strict=True):
@@ -82,7 +82,7 @@ def edge_scan(scans, *, title=None) -> go.Figure:
     fig.add_vline(x=0, line={"color": "grey"}, annotation_text="box edge",
                   annotation_position="top right")
     fig.update_layout(template="plotly_white", height=400,
-                      title=title or "Cycle model: mean speed beyond the edge of the search box",
+                      title=title or "Push–recovery model: mean speed beyond the edge of the search box",
                       xaxis_title="distance beyond each box edge the optimum touches [mm]",
                       yaxis_title="mean cruising speed [m/s]", margin={"t": 60})
     return fig

@@ -26,8 +26,8 @@ from typing import Any
 
 from rcmodel import paper
 from rcmodel.errors import InputError
-from rcmodel.inputs import fields, safeyaml
-from rcmodel.inputs.choices import CHOICES
+from rcmodel.inputs import fields, origins, safeyaml
+from rcmodel.inputs.choices import CHOICES, spelled
 from rcmodel.inputs.safeyaml import show
 
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
@@ -58,9 +58,12 @@ def athletes_dir(cwd: Path | None = None) -> Path:
 VELOCITY_SCALE_RANGE = (0.2, 5.0)
 
 
-def _spec(default, lo=None, hi=None, *, unit="", kind=float, hint=None, optional=False):
-    """A dataclass field with its allowed range and unit (used by the validator)."""
-    meta = {"lo": lo, "hi": hi, "unit": unit, "kind": kind, "hint": hint, "optional": optional}
+def _spec(default, lo=None, hi=None, *, unit="", kind=float, hint=None, optional=False,
+          choices=None):
+    """A dataclass field with its allowed range and unit (used by the validator); ``choices``
+    maps the accepted spellings of a text field to the stored name."""
+    meta = {"lo": lo, "hi": hi, "unit": unit, "kind": kind, "hint": hint, "optional": optional,
+            "choices": choices}
     if isinstance(default, (list, tuple)):
         return field(default=tuple(default), metadata=meta)
     return field(default=default, metadata=meta)
@@ -82,6 +85,20 @@ class Athlete:
     #: Optional dynamometer table (CSV: joint, direction, angle_deg, velocity_deg_s, torque_Nm),
     #: relative to the athlete file. When given it replaces the literature torque model.
     strength_table: str | None = _spec(None, kind=str, optional=True)
+    #: ``male`` or ``female`` (or ``m``, ``f``), needed where a length says ``estimate``, and the
+    #: racing class (recorded only): :mod:`rcmodel.inputs.origins`.
+    sex: str | None = _spec(None, kind=str, optional=True, choices=origins.SEX_NAMES)
+    classification: str | None = _spec(None, kind=str, optional=True, choices=origins.CLASSES)
+    #: Racing posture (:mod:`rcmodel.model.body.posture`): ``kneeling`` (T54-style cage) or
+    #: ``sitting`` (knees up, feet on the cage floor).
+    posture: str = _spec("kneeling", kind=str, choices={"kneeling": "kneeling", "sitting": "sitting"})
+    #: Posture segments [mm] (landmarks: :mod:`rcmodel.inputs.anthropometry`); empty: estimated by
+    #: :func:`rcmodel.model.body.posture.body` from height, mass and sex, and marked as estimates.
+    thigh_length_mm: float | None = _spec(None, 200, 700, unit="mm", hint=_MM_HINT, optional=True)
+    shank_length_mm: float | None = _spec(None, 200, 700, unit="mm", hint=_MM_HINT, optional=True)
+    trunk_depth_mm: float | None = _spec(None, 100, 500, unit="mm", hint=_MM_HINT, optional=True)
+    thigh_depth_mm: float | None = _spec(None, 50, 300, unit="mm", hint=_MM_HINT, optional=True)
+    shank_depth_mm: float | None = _spec(None, 40, 250, unit="mm", hint=_MM_HINT, optional=True)
 
     @property
     def arm_length_m(self) -> float:
@@ -113,6 +130,9 @@ class Chair:
     wheelbase_mm: float = _spec(1500.0, 800, 2200, unit="mm", hint=_MM_HINT)
     centre_of_mass_ahead_mm: float = _spec(250.0, 0, 1500, unit="mm", hint=_MM_HINT)
     centre_of_mass_height_mm: float = _spec(300.0, 100, 1000, unit="mm", hint=_MM_HINT)
+    #: Lowest height of the cage floor (knees or feet) above the ground [mm]: ASSUMPTION (no
+    #: measured racing-chair value found); :mod:`rcmodel.model.body.posture`.
+    ground_clearance_mm: float = _spec(60.0, 10, 300, unit="mm", hint=_MM_HINT)
 
     @property
     def wheel_radius_m(self) -> float:
@@ -175,6 +195,9 @@ class Setup:
     seat: Seat = field(default_factory=Seat)
     environment: Environment = field(default_factory=Environment)
     path: str | None = field(default=None, compare=False)
+    #: Field path -> where its value comes from (:mod:`rcmodel.inputs.origins`); empty for a
+    #: Setup built in code.
+    origins: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def total_mass_kg(self) -> float:
@@ -210,7 +233,8 @@ class Setup:
         parts = {}
         for key, klass in SECTIONS.items():
             parts[key] = _build_section(klass, data.get(key, {}), origin, key)
-        return cls(name=data["name"], source=source, path=origin, **parts)
+        parts["athlete"], found = origins.complete(parts["athlete"], data, SECTIONS, origin)
+        return cls(name=data["name"], source=source, path=origin, **parts, origins=found)
 
     def to_dict(self) -> dict:
         """The athlete-file mapping (lists for ranges), suitable for ``yaml.safe_dump``."""
@@ -220,10 +244,11 @@ class Setup:
             out[key] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in sec.items()}
         return out
 
-    def replace(self, **dotted: Any) -> Setup:
+    def replace(self, by: str = "changed", **dotted: Any) -> Setup:
         """A validated copy with fields changed, by field path (:mod:`rcmodel.inputs.fields`).
 
         ``replace(**{"chair.mass_kg": 8})``; one coordinate of a pair: ``"seat.shoulder_mm[1]"``.
+        ``by`` names who changed them in :attr:`origins` (``set: <by>``).
         """
         data = self.to_dict()
         for key, value in dotted.items():
@@ -241,7 +266,9 @@ class Setup:
                 pair[path.index] = value
                 value = pair
             data[section][name] = value
-        return Setup.from_dict(data, origin=self.path or self.name)
+        new = Setup.from_dict(data, origin=self.path or self.name)
+        changed = {fields.parse(k).dotted: f"set: {by}" for k in dotted}
+        return dataclasses.replace(new, origins={**self.origins, **changed} if self.origins else {})
 
     @property
     def base_dir(self) -> Path:
@@ -307,11 +334,12 @@ def _check_number(value: Any, meta: dict, origin: str, name: str) -> float:
     if not math.isfinite(value):
         raise InputError(f"{origin}: field '{name}' = {value}: must be a finite number, "
                          f"{_range_text(meta)}")
+    if meta["unit"] == "mm" and 0 < abs(value) < 1:  # in range or not: no position is 0.5 mm
+        raise InputError(f"{origin}: field '{name}' = {value:g}: {_range_text(meta)} "
+                         f"({_MM_HINT})")
     if not meta["lo"] <= value <= meta["hi"]:
         hint = ""
-        if meta["hint"] and meta["unit"] == "mm" and 0 < abs(value) < 1:
-            hint = f" ({meta['hint']})"
-        elif meta["hint"] and meta["unit"] == "m" and value > 3:
+        if meta["hint"] and meta["unit"] == "m" and value > 3:
             hint = f" ({meta['hint']})"
         raise InputError(f"{origin}: field '{name}' = {value:g}: {_range_text(meta)}{hint}")
     return value
@@ -325,12 +353,17 @@ def _build_section(klass: type, data: Any, origin: str, section: str):
     fields = {f.name: f for f in dataclasses.fields(klass)}
     _reject_unknown(data, list(fields), origin, section + ".")
     values = {}
+    estimable = origins.estimable(fields) if section == "athlete" else ()
     for name, value in data.items():
         meta = fields[name].metadata
         full = f"{section}.{name}"
         default = fields[name].default
+        if origins.asks_estimate(value, name, estimable, f"{origin}: field '{full}'"):
+            continue  # filled by origins.complete once every section is read
         if value is None and meta["optional"]:
             values[name] = None
+        elif meta.get("choices"):
+            values[name] = spelled(value, meta["choices"], f"{origin}: field '{full}'")
         elif meta["kind"] is str:
             if not isinstance(value, str):
                 raise InputError(f"{origin}: field '{full}' = {show(value)}: must be a file path "
@@ -407,7 +440,7 @@ class Params:
     alpha_label: str = "ours"
     # Push-recovery ("cycle") model, rcmodel.model.push.stroke; sources in its docstrings.
     #: Arms pushing the rims at the same time (both, in racing).
-    cycle_arms: int = _spec(2, 1, 2, kind=int)
+    push_arms: int = _spec(2, 1, 2, kind=int)
     #: Hand-rim contact: ``grip`` (press, F_t <= mu F_n), ``press`` (F_n >= 0) or ``free``.
     hand_contact: str = "grip"
     #: mu of the grip rule; ASSUMPTION (skin on a grab rail 1.42-1.72; no glove value found).
@@ -430,6 +463,11 @@ class Params:
     #: Seat search constraint of the cycle model: ``none``, or ``wheel_top`` (shoulder no lower
     #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.push.seat.allowed).
     seat_constraint: str = "none"
+    #: Drag area against the trunk angle in the posture seat search (rcmodel.model.body.resistance.
+    #: posture_drag_area): ``frontal_area`` (MacLeish et al. 1993, +30 % frontal area trunk up,
+    #: anchored at the file's drag area and seat.torso_deg), ``forte_range`` (Forte et al. 2018 CFD,
+    #: 0.24-0.41 m2) or ``fixed`` (the file's drag area at every trunk angle).
+    drag_posture: str = "frontal_area"
     #: Athlete-file fields replaced by this set, by dotted name.
     overrides: dict = field(default_factory=dict)
     #: Free-form provenance (targets, residuals, command) for calibrated sets.
@@ -498,7 +536,7 @@ class Params:
 
     def apply(self, setup: Setup) -> Setup:
         """The setup with this set's overrides applied (validated like an athlete file)."""
-        return setup.replace(**self.overrides) if self.overrides else setup
+        return setup.replace(f"parameter set {self.name}", **self.overrides) if self.overrides else setup
 
     def replace(self, **changes: Any) -> Params:
         return Params.from_dict({**self.to_dict(), **changes}, origin=self.path or self.name)

@@ -33,6 +33,15 @@ def md_text(text, limit: int | None = None) -> str:
     return _LEADING.sub(lambda m: m.group(0)[:-1] + "\\" + m.group(0)[-1], s)
 
 
+def md_code(text) -> str:
+    """``text`` as one inline code span (a command to copy): fenced by one backtick more than its
+    longest run of backticks, so nothing in it is read as Markdown and ``--`` stays two hyphens."""
+    s = " ".join(str(text).split())
+    fence = "`" * (max((len(r) for r in re.findall(r"`+", s)), default=0) + 1)
+    pad = " " if s.startswith("`") or s.endswith("`") else ""
+    return f"{fence}{pad}{s}{pad}{fence}"
+
+
 def md_table(head: list[str], rows: list[list[str]]) -> str:
     """A GFM table from cells that are already Markdown (escape user strings with :func:`md_text`)."""
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -159,9 +168,9 @@ def _edge(pair, on_edge) -> str:
     return _mm(pair) + (", on the box edge" if on_edge else ", inside the box")
 
 
-def _cycle_section(result: dict) -> str:
+def _push_section(result: dict) -> str:
     """The two models side by side (the paper's column only when the result has it)."""
-    cyc = result["cycle"]
+    cyc = result["push"]
     seat, opt, race = cyc["at_shoulder"], cyc["optimum"], cyc["sprint"]
     has_paper = "long" in result
     rows = [
@@ -170,7 +179,7 @@ def _cycle_section(result: dict) -> str:
          f"{_num(seat.get('speed_min_m_s'))}–{_num(seat.get('speed_max_m_s'))}"],
         ["push frequency at the athlete file's shoulder [Hz]",
          _num(seat.get("push_frequency_hz"), 2)],
-        ["best shoulder X, Y [mm]", _edge(opt.get("shoulder_mm"), opt.get("at_box_edge"))],
+        ["best shoulder X, Y [mm]", _edge(opt.get("shoulder_mm"), opt.get("at_edge"))],
         ["mean speed at the best shoulder [m/s]", _num(opt.get("v_mean_m_s"))],
         ["100 m from rest at the athlete file's pelvis [s]",
          md_text(race["error"], 200) if "error" in race else _num(race.get("t_100m_s"), 2)],
@@ -190,13 +199,13 @@ def _cycle_section(result: dict) -> str:
     text = md_table(head, rows)
     text += ("\n\nThe push-recovery model's pelvis search is not run in this report (it integrates "
              "one race per pelvis position: too slow here), so its 100 m time is the race at the "
-             "athlete file's pelvis; `rcmodel sprint --model cycle --optimise` finds its best "
+             "athlete file's pelvis; `rcmodel sprint --model push --optimise` finds its best "
              "pelvis.")
     return text
 
 
 SECTIONS = {"run": _run_section, "athlete": _athlete_section, "long": _long_section,
-            "sprint": _sprint_section, "wheelie": _wheelie_section, "cycle": _cycle_section}
+            "sprint": _sprint_section, "wheelie": _wheelie_section, "push": _push_section}
 
 
 def report_markdown(result: dict, section: str) -> str:
@@ -226,7 +235,7 @@ def _pair(r: dict, x: str, y: str) -> str:
 def index_md(rows: list[dict], failures: list[str], params_name: str, grids: list[str]) -> str:
     """The squad page: one row per athlete file (summary rows), the failures, the grid pages."""
     has_sprint = any("best_t_100m_s" in r for r in rows)
-    has_cycle = any(r.get("cycle_best_v_mean_m_s") is not None for r in rows)
+    has_push = any(r.get("push_best_v_mean_m_s") is not None for r in rows)
     lines = [
         "# Squad summary",
         "",
@@ -239,9 +248,9 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
         "and at the best shoulder of the coarse-to-fine search.",
         "",
     ]
-    if has_cycle:
+    if has_push:
         lines += [
-            "Push-recovery model (`--model cycle`, beside the paper's): v_mean is the mean speed "
+            "Push-recovery model (`--model push`, beside the paper's): v_mean is the mean speed "
             "of the fastest periodic push-and-recovery cycle, at the athlete file's seat shoulder "
             "and at that model's best shoulder.",
             "",
@@ -258,7 +267,7 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
     if has_sprint:
         head += ["100 m, seat pelvis [s]", "best pelvis X, Y [mm]", "100 m, best pelvis [s]",
                  "wheelie margin [m/s²]"]
-    if has_cycle:
+    if has_push:
         head += ["push-recovery v_mean, seat shoulder [m/s]",
                  "push-recovery best shoulder X, Y [mm]", "push-recovery v_mean, best shoulder [m/s]"]
     head.append("status")
@@ -271,10 +280,10 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
         if has_sprint:
             cells += [_fmt(r.get("seat_t_100m_s")), _pair(r, "best_pelvis_x_mm", "best_pelvis_y_mm"),
                       _fmt(r.get("best_t_100m_s")), _fmt(r.get("wheelie_margin_m_s2"))]
-        if has_cycle:
-            cells += [_fmt(r.get("cycle_seat_v_mean_m_s")),
-                      _pair(r, "cycle_best_shoulder_x_mm", "cycle_best_shoulder_y_mm"),
-                      _fmt(r.get("cycle_best_v_mean_m_s"))]
+        if has_push:
+            cells += [_fmt(r.get("push_seat_v_mean_m_s")),
+                      _pair(r, "push_best_shoulder_x_mm", "push_best_shoulder_y_mm"),
+                      _fmt(r.get("push_best_v_mean_m_s"))]
         body.append(cells + [md_text(r.get("status", ""))])
     lines.append(md_table(head, body))
     if failures:
@@ -295,11 +304,11 @@ def grid_md(name: str, rows: list[dict], keep: list[str], cells: list[list[str]]
     lines = [
         f"# Parameter sweep: {md_text(name)}",
         "",
-        f"{md_text(command)} with the parameter set {md_text(params_name)}: {len(rows)} grid "
+        f"{md_code(command)} with the parameter set {md_text(params_name)}: {len(rows)} grid "
         "points, each validated as an athlete file and computed by the package. Solid lines: the "
         "best position of each search; dotted: the athlete file's seat"
         + ("; dashed and dash-dotted: the push-recovery model's mean speed at its best shoulder "
-           "and at the seat" if any(r.get("cycle_best_v_mean_m_s") is not None for r in rows)
+           "and at the seat" if any(r.get("push_best_v_mean_m_s") is not None for r in rows)
            else "")
         + ". The table shows the "
         f"columns that change; all of them are in {{download}}`{stem}.csv`.",

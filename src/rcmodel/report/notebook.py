@@ -189,7 +189,7 @@ def postprocess(nb, name: str, *, template_name: str = TEMPLATE.name) -> None:
 
 
 #: Tag prefix of the template's cells that belong to one race model (``model-paper``,
-#: ``model-cycle``): :func:`select_models` drops the cells of a model the result does not hold.
+#: ``model-push``): :func:`select_models` drops the cells of a model the result does not hold.
 MODEL_TAG = "model-"
 
 
@@ -212,7 +212,7 @@ def select_models(nb, models) -> None:
 
 
 def execute(template: Path, parameters: dict, *, cwd: Path, timeout_s: float,
-            models=("paper", "cycle")):
+            models=("paper", "push")):
     """Run the template in this process's warm kernel (:mod:`rcmodel.report.kernel`), in memory.
 
     The cells of the race ``models`` are kept (:func:`select_models`). The parameters (only those

@@ -15,24 +15,24 @@ SPRINT_SUMMARY_COLUMNS = ["seat_pelvis_x_mm", "seat_pelvis_y_mm", "seat_t_100m_s
                           "best_pelvis_x_mm", "best_pelvis_y_mm", "best_t_100m_s",
                           "best_sprint_v_max_m_s", "best_pelvis_at_edge", "wheelie_margin_m_s2",
                           "wheelie_lifts"]
-#: Push-recovery model columns (``rcmodel sweep --model cycle|both``), after the paper's.
-CYCLE_SUMMARY_COLUMNS = ["cycle_seat_v_mean_m_s", "cycle_seat_push_frequency_hz",
-                         "cycle_best_shoulder_x_mm", "cycle_best_shoulder_y_mm",
-                         "cycle_best_v_mean_m_s", "cycle_best_at_box_edge", "cycle_seat_t_100m_s"]
+#: Push-recovery model columns (``rcmodel sweep --model push|both``), after the paper's.
+PUSH_SUMMARY_COLUMNS = ["push_seat_v_mean_m_s", "push_seat_frequency_hz",
+                         "push_best_shoulder_x_mm", "push_best_shoulder_y_mm",
+                         "push_best_v_mean_m_s", "push_best_at_edge", "push_seat_t_100m_s"]
 
 
 def summary_row(result: dict) -> dict:
     """One line of the squad table (units in the column names) from an athlete result.
 
     The paper models' columns are empty for a result of the push-recovery model alone; the
-    :data:`CYCLE_SUMMARY_COLUMNS` are there only when the result has that model.
+    :data:`PUSH_SUMMARY_COLUMNS` are there only when the result has that model.
     """
     row = {
         "athlete": result["athlete"]["name"],
         "file": result["athlete"]["file"],
         "params": result["params"]["name"],
     }
-    if "long" in result or "cycle" not in result:
+    if "long" in result or "push" not in result:
         long = result["long"]
         row.update({
             "seat_shoulder_x_mm": long["seat"]["shoulder_mm"][0],
@@ -43,21 +43,21 @@ def summary_row(result: dict) -> dict:
             "best_v_max_m_s": long["best"]["v_max_m_s"],
         })
         row.update(_sprint_columns(result["sprint"]))
-    if "cycle" in result:
-        row.update(_cycle_columns(result["cycle"]))
+    if "push" in result:
+        row.update(_push_columns(result["push"]))
     return canonical(row)
 
 
-def _cycle_columns(cyc: dict) -> dict:
+def _push_columns(cyc: dict) -> dict:
     seat, opt = cyc["at_shoulder"], cyc["optimum"]
     best = opt.get("shoulder_mm") or [None, None]
     return {
-        "cycle_seat_v_mean_m_s": seat.get("v_mean_m_s"),
-        "cycle_seat_push_frequency_hz": seat.get("push_frequency_hz"),
-        "cycle_best_shoulder_x_mm": best[0], "cycle_best_shoulder_y_mm": best[1],
-        "cycle_best_v_mean_m_s": opt.get("v_mean_m_s"),
-        "cycle_best_at_box_edge": opt.get("at_box_edge"),
-        "cycle_seat_t_100m_s": (cyc.get("sprint") or {}).get("t_100m_s"),
+        "push_seat_v_mean_m_s": seat.get("v_mean_m_s"),
+        "push_seat_frequency_hz": seat.get("push_frequency_hz"),
+        "push_best_shoulder_x_mm": best[0], "push_best_shoulder_y_mm": best[1],
+        "push_best_v_mean_m_s": opt.get("v_mean_m_s"),
+        "push_best_at_edge": opt.get("at_edge"),
+        "push_seat_t_100m_s": (cyc.get("sprint") or {}).get("t_100m_s"),
     }
 
 

@@ -29,17 +29,17 @@ LONG_STEPS_MM = {False: search.PAPER_GRIDS.long_steps_mm, True: (50.0, 10.0)}
 #: Sprint pelvis search: the paper's grids and a refinement; ``quick``: 100 mm then 25 mm.
 SPRINT_STEPS_MM = {False: search.PAPER_GRIDS.sprint_steps_mm, True: (100.0, 25.0)}
 #: Push-recovery model's shoulder search (:func:`rcmodel.model.push.seat.optimise`): as the paper's.
-CYCLE_STEPS_MM = LONG_STEPS_MM
+PUSH_STEPS_MM = LONG_STEPS_MM
 #: Which race models a result holds (``rcmodel sweep --model``); ``both`` is the default.
-MODELS = ("paper", "cycle", "both")
+MODELS = ("paper", "push", "both")
 #: Keys of the push-recovery sprint kept in a result (:func:`rcmodel.model.push.sprint.simulate`).
-CYCLE_SPRINT_KEYS = ("pelvis_mm", "t_100m_s", "v_end_m_s", "v_max_m_s", "cycles",
+PUSH_SPRINT_KEYS = ("pelvis_mm", "t_100m_s", "v_finish_m_s", "v_max_m_s", "pushes",
                      "push_frequency_hz", "beta_deg_range")
 
 
 def models_of(result: dict) -> tuple[str, ...]:
-    """The race models a result holds: ``("paper",)``, ``("cycle",)`` or ``("paper", "cycle")``."""
-    return tuple(m for m, key in (("paper", "long"), ("cycle", "cycle")) if key in result)
+    """The race models a result holds: ``("paper",)``, ``("push",)`` or ``("paper", "push")``."""
+    return tuple(m for m, key in (("paper", "long"), ("push", "push")) if key in result)
 
 
 def athlete_result(setup: Setup, params: Params, *, quick: bool = False,
@@ -52,9 +52,9 @@ def athlete_result(setup: Setup, params: Params, *, quick: bool = False,
         The athlete file (parameter-set overrides applied) and the parameter set.
     quick : bool
         Coarse search grids (:data:`LONG_STEPS_MM`, :data:`SPRINT_STEPS_MM`), for tests and previews.
-    model : {"both", "paper", "cycle"}
+    model : {"both", "paper", "push"}
         The paper's models (keys ``long`` and ``sprint``), the push-recovery model (key
-        ``cycle``, :func:`cycle_result`), or both.
+        ``cycle``, :func:`push_result`), or both.
 
     Returns
     -------
@@ -63,7 +63,7 @@ def athlete_result(setup: Setup, params: Params, *, quick: bool = False,
         ``options``; ``long`` -- the long-distance model at the seat's shoulder (``seat``), the
         coarse/fine/refined search (``optimum``) and the full result at the best shoulder
         (``best``); ``sprint`` -- see :func:`sprint_result`; ``cycle`` -- see
-        :func:`cycle_result`. Floats rounded by :func:`rcmodel.io.canonical`; no machine paths.
+        :func:`push_result`. Floats rounded by :func:`rcmodel.io.canonical`; no machine paths.
         With ``model="paper"`` exactly the result of the paper's models alone (no new key).
     """
     if model not in MODELS:
@@ -79,8 +79,8 @@ def athlete_result(setup: Setup, params: Params, *, quick: bool = False,
     }
     if model in ("paper", "both"):
         result.update(paper_result(setup, params, quick=quick))
-    if model in ("cycle", "both"):
-        result["cycle"] = cycle_result(setup, params, quick=quick, paper=result.get("long"))
+    if model in ("push", "both"):
+        result["push"] = push_result(setup, params, quick=quick, paper=result.get("long"))
     result["rcmodel_version"] = __version__  # last, as before the cycle model (same bytes)
     return canonical(result)
 
@@ -98,22 +98,22 @@ def paper_result(setup: Setup, params: Params, *, quick: bool = False) -> dict:
             "sprint": sprint_result(setup, params, quick=quick)}
 
 
-def cycle_result(setup: Setup, params: Params, *, quick: bool = False,
+def push_result(setup: Setup, params: Params, *, quick: bool = False,
                  paper: dict | None = None) -> dict:
     """The push-recovery model's part of :func:`athlete_result` (issue 13).
 
     ``at_shoulder``: the cruising cycle at the athlete file's shoulder (the keys of
-    ``rcmodel long --model cycle --json``, :meth:`rcmodel.model.push.cruise.Cruise.at`);
+    ``rcmodel long --model push --json``, :meth:`rcmodel.model.push.cruise.Cruise.at`);
     ``optimum``: the best shoulder for the mean speed (:func:`rcmodel.model.push.seat.optimise`,
-    grids :data:`CYCLE_STEPS_MM`); ``best``: the cruising cycle there; ``sprint``: the 100 m race
-    from rest at the athlete file's pelvis (:data:`CYCLE_SPRINT_KEYS` of
+    grids :data:`PUSH_STEPS_MM`); ``best``: the cruising cycle there; ``sprint``: the 100 m race
+    from rest at the athlete file's pelvis (:data:`PUSH_SPRINT_KEYS` of
     :func:`rcmodel.model.push.sprint.simulate`, or ``{"pelvis_mm", "error"}``). The pelvis search
     of this model is not run (tens of seconds per athlete). ``paper_model`` (only beside the
     paper's ``long`` result): the paper model's push frequency at the same shoulder, one push
     per wheel revolution (v_max / (pi D_wheel), :func:`rcmodel.model.body.resistance.cycle_distance_m`),
     and whether its best shoulder lies on the search box's edge.
     """
-    steps = CYCLE_STEPS_MM[bool(quick)]
+    steps = PUSH_STEPS_MM[bool(quick)]
     sx, sy = (v / 1000.0 for v in setup.seat.shoulder_mm)
     opt = push_seat.optimise(setup, params, steps_mm=steps, refine=not quick)
     bx, by = (v / 1000.0 for v in opt["shoulder_mm"])
@@ -125,7 +125,7 @@ def cycle_result(setup: Setup, params: Params, *, quick: bool = False,
         "optimum": {**opt, "steps_mm": list(steps), "refine": not quick},
         "best": {"shoulder_mm": list(opt["shoulder_mm"]),
                  **cruise.cruise(setup, params, bx, by).at()},
-        "sprint": race if "error" in race else {k: race[k] for k in CYCLE_SPRINT_KEYS},
+        "sprint": race if "error" in race else {k: race[k] for k in PUSH_SPRINT_KEYS},
         "sprint_optimised": False,
     }
     if paper is not None:

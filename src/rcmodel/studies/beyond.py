@@ -3,7 +3,7 @@
 Each function returns what one figure or one table of the chapter needs, so that a notebook cell
 is one call here, one call into :mod:`rcmodel.figures.pushcycle` and a glue:
 
-* :func:`one_cycle`: the push-recovery model's cruising cycle at the seat's shoulder (speed within
+* :func:`one_stroke`: the push-recovery model's cruising cycle at the seat's shoulder (speed within
   the cycle) and the paper model's constant cruising speed there;
 * :func:`sprint_pair`: both models' 100 m from rest at the seat's pelvis, with the race data, and
   the push-recovery sprint's per-push table (catch, release, frequency against speed);
@@ -32,7 +32,7 @@ def _load(setup, params):
     return load() if setup is None or params is None else (setup, params)
 
 
-def one_cycle(setup=None, params=None) -> dict:
+def one_stroke(setup=None, params=None) -> dict:
     """The cruising cycle at ``seat.shoulder_mm``: its trace, its summary, the paper's v_max."""
     setup, params = _load(setup, params)
     x, y = (v / 1000 for v in setup.seat.shoulder_mm)
@@ -76,9 +76,9 @@ class SeatMaps:
     paper: longdist.SpeedMap
     cycle: push_seat.CruiseMap
     paper_best_mm: tuple
-    cycle_best_mm: tuple
+    push_best_mm: tuple
     paper_edge: bool
-    cycle_edge: bool
+    push_edge: bool
 
 
 def seat_maps(setup=None, params=None, step_mm=25.0) -> SeatMaps:
@@ -93,8 +93,8 @@ def seat_maps(setup=None, params=None, step_mm=25.0) -> SeatMaps:
     def edge(p):
         return bool(p[0] in box["x"] or p[1] in box["y"])
 
-    return SeatMaps(paper=pm, cycle=cm, paper_best_mm=pb, cycle_best_mm=cb,
-                    paper_edge=edge(pb), cycle_edge=edge(cb))
+    return SeatMaps(paper=pm, cycle=cm, paper_best_mm=pb, push_best_mm=cb,
+                    paper_edge=edge(pb), push_edge=edge(cb))
 
 
 def texts(cycle: dict, pair: SprintPair, maps: SeatMaps) -> dict:
@@ -123,11 +123,11 @@ def texts(cycle: dict, pair: SprintPair, maps: SeatMaps) -> dict:
         "sprint_cyc_pushes": f"{cs.get('cycles', 0)}", "sprint_paper_cycles": f"{ps.get('cycles', 0)}",
         "sprint_cyc_freq": f"{cs.get('push_frequency_hz', np.nan):.1f}",
         "sprint_cyc_freq_last": f"{cs.get('push_frequency_last_hz', np.nan):.1f}",
-        "sprint_cyc_v_end": f"{cs.get('v_end_m_s', np.nan):.2f}",
+        "sprint_cyc_v_end": f"{cs.get('v_finish_m_s', np.nan):.2f}",
         "sprint_first_arc": f"{pushes['contact_arc_deg'].iloc[0]:.0f}" if len(pushes) else "—",
         "sprint_last_arc": f"{cs.get('contact_arc_last_deg', np.nan):.0f}",
         "map_paper_best": where(maps.paper_best_mm, maps.paper_edge),
-        "map_cycle_best": where(maps.cycle_best_mm, maps.cycle_edge),
+        "map_cycle_best": where(maps.push_best_mm, maps.push_edge),
         "map_paper_v": f"{np.nanmax(maps.paper.v_max_m_s):.2f}",
         "map_cycle_v": f"{np.nanmax(maps.cycle.v_mean_m_s):.2f}",
     }

@@ -38,8 +38,8 @@ QUANTITIES = (
     ("relative_push_time", "relative push time", "-"),
     ("push_time_s", "push (contact) time", "s"),
     ("contact_arc_deg", "contact arc", "deg"),
-    ("catch_deg", "catch, from top dead centre along the hand's travel", "deg"),
-    ("release_deg", "release, from top dead centre along the hand's travel", "deg"),
+    ("catch_travel_deg", "catch, from top dead centre along the hand's travel", "deg"),
+    ("release_travel_deg", "release, from top dead centre along the hand's travel", "deg"),
     ("peak_shoulder_speed_push_deg_s", "peak shoulder speed, push", "deg/s"),
     ("peak_elbow_speed_push_deg_s", "peak elbow speed, push", "deg/s"),
     ("speed_change_per_cycle_m_s", "speed change within one cycle (max - min)", "m/s"),
@@ -55,17 +55,9 @@ def propulsion_cycle(path=PROPULSION_CYCLE) -> pd.DataFrame:
 
 
 def travel_angle_deg(alpha_deg):
-    """Angle from top dead centre along the hand's travel [deg]: (360 - alpha) mod 360.
-
-    The model's alpha grows towards the rear while the hand moves towards decreasing alpha
-    (:mod:`rcmodel.model.body.kinematics`); a measured angle "from the top, in the push direction"
-    is this one. The reference of the measured angles (CN) is not stated: an assumption.
-
-    >>> float(travel_angle_deg(260.0)), float(travel_angle_deg(70.0))
-    (100.0, 290.0)
-    """
-    return np.mod(360.0 - np.asarray(alpha_deg, float), 360.0)
-
+    """:func:`rcmodel.model.body.kinematics.travel_angle_deg` (the one converter). The reference
+    of the measured angles (CN) is not stated: an assumption."""
+    return kinematics.travel_angle_deg(alpha_deg)
 
 def paper_cruising(setup, params, shoulder_mm=None) -> dict:
     """The paper's long-distance model at a shoulder [mm] (default: the seat's): the cycle numbers.
@@ -88,8 +80,8 @@ def paper_cruising(setup, params, shoulder_mm=None) -> dict:
             "push_time_s": arc / 360.0 * d / v if v > 0 else np.nan,
             "contact_arc_deg": arc,
             # the hand moves towards decreasing alpha: it catches at the run's upper end
-            "catch_deg": float(travel_angle_deg(longest[1])),
-            "release_deg": float(travel_angle_deg(longest[0])),
+            "catch_travel_deg": float(travel_angle_deg(longest[1])),
+            "release_travel_deg": float(travel_angle_deg(longest[0])),
             "peak_shoulder_speed_push_deg_s": float(speeds[0]),
             "peak_elbow_speed_push_deg_s": float(speeds[1]),
             "speed_change_per_cycle_m_s": 0.0}
@@ -126,11 +118,11 @@ _CASES = {("relative_push_time", "Co90", "5 racers, first stroke from rest, roll
           ("relative_push_time", "Co90", "5 racers, sprint strokes, roller"): "_sprint"}
 
 
-def cycle_table(paper: dict, cycle_model: dict, df: pd.DataFrame | None = None) -> pd.DataFrame:
+def push_table(paper: dict, push_model: dict, df: pd.DataFrame | None = None) -> pd.DataFrame:
     """Both models beside every measured value of :data:`QUANTITIES` (one row per measurement).
 
-    ``paper`` and ``cycle_model`` are dicts keyed like the CSV's quantities
-    (:func:`paper_cruising`, :func:`cycle_cruising`; the first and sprint strokes of a race from
+    ``paper`` and ``push_model`` are dicts keyed like the CSV's quantities
+    (:func:`paper_cruising`, :func:`push_cruising`; the first and sprint strokes of a race from
     rest under ``relative_push_time_first`` and ``relative_push_time_sprint``). ``within`` says
     whether a model value lies inside the measured mean +- SD, the low-high range, or within
     :data:`POINT_TOLERANCE` of a single reported value (NaN where nothing was measured).
@@ -148,7 +140,7 @@ def cycle_table(paper: dict, cycle_model: dict, df: pd.DataFrame | None = None) 
                    "condition": r["condition"], "source": r["source_key"],
                    "certainty": r["certainty"]}
             key = q + case
-            for name, res in (("paper", paper), ("cycle", cycle_model)):
+            for name, res in (("paper", paper), ("push", push_model)):
                 v = float(res.get(key, np.nan))
                 row[f"{name}_model"] = v
                 row[f"{name}_within"] = (bool(lo <= v <= hi) if np.isfinite(lo) and np.isfinite(v)
@@ -172,12 +164,12 @@ def spread_bounds(r):
     return np.nan, np.nan
 
 
-def race_table(paper: dict, cycle_model: dict, paper_best: dict | None = None,
-               cycle_at_paper_best: dict | None = None) -> pd.DataFrame:
+def race_table(paper: dict, push_model: dict, paper_best: dict | None = None,
+               push_at_paper_best: dict | None = None) -> pd.DataFrame:
     """Race times of both models against records and elite times (``race_data.csv``).
 
-    ``paper`` and ``cycle_model``: both models at one pelvis (:func:`paper_races`,
-    :func:`cycle_races`); optionally both at the paper model's optimal pelvis as well.
+    ``paper`` and ``push_model``: both models at one pelvis (:func:`paper_races`,
+    :func:`push_races`); optionally both at the paper model's optimal pelvis as well.
     """
     races = race_data()
     times = races[(races["kind"] == "race_time") & races["event_m"].isin([100.0, 200.0, 400.0])]
@@ -188,15 +180,15 @@ def race_table(paper: dict, cycle_model: dict, paper_best: dict | None = None,
         row = {"distance_m": r["event_m"], "reference": who,
                "athlete": r["athlete"] if isinstance(r["athlete"], str) else "",
                "measured_s": r["value"], "paper_model_s": paper.get(key, np.nan),
-               "cycle_model_s": cycle_model.get(key, np.nan), "source": r["source"]}
+               "push_model_s": push_model.get(key, np.nan), "source": r["source"]}
         if paper_best is not None:
             row["paper_best_s"] = paper_best.get(key, np.nan)
-            row["cycle_at_paper_best_s"] = (cycle_at_paper_best or {}).get(key, np.nan)
+            row["push_at_paper_best_s"] = (push_at_paper_best or {}).get(key, np.nan)
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-def cycle_cruising(setup, params, shoulder_mm=None) -> dict:
+def push_cruising(setup, params, shoulder_mm=None) -> dict:
     """The push-recovery model's periodic cruising cycle at a shoulder [mm] (default: the seat's).
 
     Keys as :func:`paper_cruising` (catch and release along the hand's travel from the top).
@@ -210,8 +202,8 @@ def cycle_cruising(setup, params, shoulder_mm=None) -> dict:
             "push_frequency_hz": r["push_frequency_hz"],
             "relative_push_time": r["relative_push_time"], "push_time_s": r["push_time_s"],
             "contact_arc_deg": r["contact_arc_deg"],
-            "catch_deg": float(travel_angle_deg(r["catch_deg"])),
-            "release_deg": float(travel_angle_deg(r["release_deg"])),
+            "catch_travel_deg": float(travel_angle_deg(r["catch_deg"])),
+            "release_travel_deg": float(travel_angle_deg(r["release_deg"])),
             "peak_shoulder_speed_push_deg_s": drive["shoulder"],
             "peak_elbow_speed_push_deg_s": drive["elbow"],
             "peak_shoulder_speed_recovery_deg_s": rec.get("shoulder", np.nan),
@@ -220,7 +212,7 @@ def cycle_cruising(setup, params, shoulder_mm=None) -> dict:
             "force_effectiveness": r["force_effectiveness"], "reason": r.get("reason", "")}
 
 
-def cycle_races(setup, params, pelvis_mm=None, distances_m=(100.0, 200.0, 400.0)) -> dict:
+def push_races(setup, params, pelvis_mm=None, distances_m=(100.0, 200.0, 400.0)) -> dict:
     """The push-recovery sprint from rest at a pelvis [mm] (default: the seat's): race times."""
     from rcmodel.model.push import sprint as push_sprint
 
@@ -244,7 +236,7 @@ class Validation:
 
     paper: dict
     cycle: dict
-    cycle_table: pd.DataFrame
+    push_table: pd.DataFrame
     race_table: pd.DataFrame
     texts: dict
 
@@ -253,12 +245,12 @@ def _fmt(v):
     return "—" if not np.isfinite(v) else (f"{v:.3g}" if abs(v) < 100 else f"{v:.0f}")
 
 
-def display_cycle(table: pd.DataFrame) -> pd.DataFrame:
+def display_push(table: pd.DataFrame) -> pd.DataFrame:
     """The cycle table as the book shows it (numbers rounded, one row per measurement)."""
     return pd.DataFrame({
         "quantity": table["quantity"], "unit": table["unit"],
         "paper model": table["paper_model"].map(_fmt),
-        "push–recovery model": table["cycle_model"].map(_fmt),
+        "push–recovery model": table["push_model"].map(_fmt),
         "measured": table["measured"], "condition": table["condition"],
         "source": table["source"] + " (" + table["certainty"] + ")"})
 
@@ -270,10 +262,10 @@ def display_races(table: pd.DataFrame) -> pd.DataFrame:
         "reference": table["reference"] + " " + table["athlete"],
         "measured [s]": table["measured_s"].map(_fmt),
         "paper model, seat [s]": table["paper_model_s"].map(_fmt),
-        "push–recovery model, seat [s]": table["cycle_model_s"].map(_fmt)})
+        "push–recovery model, seat [s]": table["push_model_s"].map(_fmt)})
     if "paper_best_s" in table:
         out["paper model, its best pelvis [s]"] = table["paper_best_s"].map(_fmt)
-        out["push–recovery model, same pelvis [s]"] = table["cycle_at_paper_best_s"].map(_fmt)
+        out["push–recovery model, same pelvis [s]"] = table["push_at_paper_best_s"].map(_fmt)
     return out
 
 
@@ -303,13 +295,13 @@ def report(setup=None, params=None) -> Validation:
     if setup is None or params is None:
         setup, params = load()
     paper = paper_cruising(setup, params)
-    cyc = cycle_cruising(setup, params)
-    pr, cr = paper_races(setup, params), cycle_races(setup, params)
+    cyc = push_cruising(setup, params)
+    pr, cr = paper_races(setup, params), push_races(setup, params)
     cyc.update({k: cr[k] for k in ("relative_push_time_first", "relative_push_time_sprint")})
-    table = cycle_table(paper, cyc)
+    table = push_table(paper, cyc)
     best = sprint.optimise(setup, params)
     bp = best.refined["pelvis_mm"]
-    pb, cb = paper_races(setup, params, bp), cycle_races(setup, params, bp)
+    pb, cb = paper_races(setup, params, bp), push_races(setup, params, bp)
     races = race_table(pr, cr, pb, cb)
     df = propulsion_cycle()
     missing = df[df["certainty"] == "missing"]
@@ -317,22 +309,22 @@ def report(setup=None, params=None) -> Validation:
              "seat_pelvis": f"({setup.seat.pelvis_mm[0]:g}, {setup.seat.pelvis_mm[1]:g})",
              "missing": "; ".join(f"{q.replace('_', ' ')} ({c})" for q, c in
                                   zip(missing["quantity"], missing["condition"], strict=True))}
-    for name in ("paper", "cycle"):
+    for name in ("paper", "push"):
         texts[f"{name}_inside"], texts[f"{name}_outside"] = _verdicts(table, name)
-    for name, res in (("paper", paper), ("cycle", cyc)):
+    for name, res in (("paper", paper), ("push", cyc)):
         for key in ("v_mean_m_s", "push_frequency_hz", "contact_arc_deg",
                     "speed_change_per_cycle_m_s"):
             texts[f"{name}_{key}"] = _fmt(res[key])
         texts[f"{name}_relative_push_time"] = f"{res['relative_push_time']:.0%}"
-    for name, res in (("paper", pr), ("cycle", cr)):
+    for name, res in (("paper", pr), ("push", cr)):
         for d in ("100", "200", "400"):
             texts[f"{name}_t_{d}m_s"] = f"{res[f't_{d}m_s']:.2f}"
-    texts["cycle_sprint_frequency_hz"] = f"{cr['push_frequency_hz']:.1f}"
+    texts["push_sprint_frequency_hz"] = f"{cr['push_frequency_hz']:.1f}"
     texts["paper_best_pelvis"] = f"({bp[0]:.0f}, {bp[1]:.0f})" + (
         ", on the edge of the search box" if best.at_edge else "")
     texts["paper_best_t_100m_s"] = f"{pb['t_100m_s']:.2f}"
-    texts["cycle_at_paper_best_t_100m_s"] = f"{cb['t_100m_s']:.2f}"
+    texts["push_at_paper_best_t_100m_s"] = f"{cb['t_100m_s']:.2f}"
     best = races[races["distance_m"] == 100.0]["measured_s"]
     texts["fastest_100m_s"] = f"{best.min():.2f}"
     texts["slowest_100m_s"] = f"{best.max():.2f}"
-    return Validation(paper=paper, cycle=cyc, cycle_table=table, race_table=races, texts=texts)
+    return Validation(paper=paper, cycle=cyc, push_table=table, race_table=races, texts=texts)

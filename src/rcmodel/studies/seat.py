@@ -96,16 +96,16 @@ def answer(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=True,
             "paper_shoulder_mm": paper_opt["shoulder_mm"],
             "paper_v_max_m_s": paper_opt["v_max_m_s"],
             "paper_at_box_edge": push_seat.at_edge(paper_opt["shoulder_mm"]),
-            "cycle_shoulder_mm": cyc["shoulder_mm"], "cycle_v_mean_m_s": cyc["v_mean_m_s"],
-            "cycle_at_box_edge": cyc["at_box_edge"],
-            "cycle_on_seat_constraint": cyc["on_seat_constraint"],
-            "cycle_contact_arc_deg": at["contact_arc_deg"],
-            "cycle_push_frequency_hz": at["push_frequency_hz"],
-            "cycle_recovery_time_s": at["recovery_time_s"],
+            "push_shoulder_mm": cyc["shoulder_mm"], "push_v_mean_m_s": cyc["v_mean_m_s"],
+            "push_at_edge": cyc["at_edge"],
+            "push_on_seat_constraint": cyc["on_seat_constraint"],
+            "push_contact_arc_deg": at["contact_arc_deg"],
+            "push_frequency_hz": at["push_frequency_hz"],
+            "push_recovery_time_s": at["recovery_time_s"],
             "seat_constraint": seat_constraint,
             **evidence(setup, cyc["shoulder_mm"]),
             "beyond_edge": (beyond_edge(setup, p.replace(seat_constraint="none"),
-                                        cyc["shoulder_mm"]) if cyc["at_box_edge"] else {}),
+                                        cyc["shoulder_mm"]) if cyc["at_edge"] else {}),
         })
     return rows
 
@@ -176,7 +176,7 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
                      **{k: c[k] for k in ("push_frequency_hz", "relative_push_time",
                                           "contact_arc_deg", "v_mean_m_s", "recovery_time_s")},
                      "best_shoulder_mm": best["shoulder_mm"],
-                     "best_at_box_edge": best["at_box_edge"]})
+                     "best_at_box_edge": best["at_edge"]})
     return pd.DataFrame(rows)
 
 
@@ -202,7 +202,7 @@ def study(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=False) -> Sea
     scans = []
     for path, row in zip(paths, free, strict=True):
         setup, p = load(path, params)
-        scan = edge_scan(setup, p, row["cycle_shoulder_mm"])
+        scan = edge_scan(setup, p, row["push_shoulder_mm"])
         scans.append(scan.assign(athlete=row["athlete"]))
     setup, p = load(paths[0], params)
     df = cycle_validation.propulsion_cycle()
@@ -227,13 +227,13 @@ def table(s: SeatStudy) -> pd.DataFrame:
             "paper model: shoulder [mm]": _mm(f["paper_shoulder_mm"]),
             "v_max [m/s]": f"{f['paper_v_max_m_s']:.2f}",
             "on box edge": "yes" if f["paper_at_box_edge"] else "no",
-            "cycle model: shoulder [mm]": _mm(f["cycle_shoulder_mm"]),
-            "v_mean [m/s]": f"{f['cycle_v_mean_m_s']:.2f}",
-            "on box edge ": "yes" if f["cycle_at_box_edge"] else "no",
-            "cycle + wheel_top: shoulder [mm]": _mm(w["cycle_shoulder_mm"]),
-            "v_mean [m/s] ": f"{w['cycle_v_mean_m_s']:.2f}",
-            "on box edge  ": "yes" if w["cycle_at_box_edge"] else "no",
-            "on wheel-top line": "yes" if w["cycle_on_seat_constraint"] else "no"})
+            "cycle model: shoulder [mm]": _mm(f["push_shoulder_mm"]),
+            "v_mean [m/s]": f"{f['push_v_mean_m_s']:.2f}",
+            "on box edge ": "yes" if f["push_at_edge"] else "no",
+            "cycle + wheel_top: shoulder [mm]": _mm(w["push_shoulder_mm"]),
+            "v_mean [m/s] ": f"{w['push_v_mean_m_s']:.2f}",
+            "on box edge  ": "yes" if w["push_at_edge"] else "no",
+            "on wheel-top line": "yes" if w["push_on_seat_constraint"] else "no"})
     return pd.DataFrame(rows).set_index("athlete")
 
 
@@ -244,7 +244,7 @@ def evidence_table(s: SeatStudy) -> pd.DataFrame:
     for f in s.free:
         sc = s.scans[s.scans["athlete"] == f["athlete"]].set_index("offset_mm")
         rows.append({
-            "athlete": f["athlete"], "cycle optimum [mm]": _mm(f["cycle_shoulder_mm"]),
+            "athlete": f["athlete"], "cycle optimum [mm]": _mm(f["push_shoulder_mm"]),
             "shoulder above wheel top [mm]": f"{f['above_wheel_top_mm']:.0f}",
             "implied pelvis [mm]": _mm(f["pelvis_mm"]),
             "pelvis behind the wheel's rear edge [mm]": f"{f['pelvis_behind_wheel_mm']:.0f}",
@@ -288,7 +288,7 @@ def texts(s: SeatStudy) -> dict:
     """The glue strings of the seat page."""
     f0, w0 = s.free[0], s.wheel_top[0]
     groups = [g for _, g in s.scans.groupby("athlete", sort=False)]
-    wt_x = [w["cycle_shoulder_mm"][0] for w in s.wheel_top]
+    wt_x = [w["push_shoulder_mm"][0] for w in s.wheel_top]
     sc = s.scans[s.scans["athlete"] == f0["athlete"]]
     r = s.recovery.set_index("recovery_min_s")
     lo, hi = s.band_hz
@@ -296,25 +296,25 @@ def texts(s: SeatStudy) -> dict:
     n = len(s.free)
     return {
         "n_athletes": str(n),
-        "n_cycle_edge": str(sum(f["cycle_at_box_edge"] for f in s.free)),
+        "n_cycle_edge": str(sum(f["push_at_edge"] for f in s.free)),
         "n_paper_edge": str(sum(f["paper_at_box_edge"] for f in s.free)),
-        "n_wt_inside": str(sum(not w["cycle_at_box_edge"] for w in s.wheel_top)),
-        "n_wt_on_line": str(sum(w["cycle_on_seat_constraint"] for w in s.wheel_top)),
-        "cyc_best": _mm(f0["cycle_shoulder_mm"]) + " mm",
-        "cyc_where": where(f0["cycle_shoulder_mm"]),
+        "n_wt_inside": str(sum(not w["push_at_edge"] for w in s.wheel_top)),
+        "n_wt_on_line": str(sum(w["push_on_seat_constraint"] for w in s.wheel_top)),
+        "cyc_best": _mm(f0["push_shoulder_mm"]) + " mm",
+        "cyc_where": where(f0["push_shoulder_mm"]),
         "n_scan_rise50": str(sum(_rises(g, 50.0) for g in groups)),
         "n_scan_rise_all": str(sum(_rises(g, np.inf) for g in groups)),
         "wt_x_range": f"{min(wt_x):.0f} to {max(wt_x):.0f}",
-        "cyc_v": f"{f0['cycle_v_mean_m_s']:.2f}",
+        "cyc_v": f"{f0['push_v_mean_m_s']:.2f}",
         "cyc_above_top": f"{-f0['above_wheel_top_mm']:.0f}",
         "cyc_pelvis": _mm(f0["pelvis_mm"]) + " mm",
         "cyc_pelvis_behind": f"{f0['pelvis_behind_wheel_mm']:.0f}",
         "scan_far": _mm(sc[["x_mm", "y_mm"]].iloc[-1].to_numpy()) + " mm" if len(sc) else "—",
         "scan_v_far": f"{sc['v_mean_m_s'].iloc[-1]:.2f}" if len(sc) else "—",
-        "wt_best": _mm(w0["cycle_shoulder_mm"]) + " mm", "wt_v": f"{w0['cycle_v_mean_m_s']:.2f}",
+        "wt_best": _mm(w0["push_shoulder_mm"]) + " mm", "wt_v": f"{w0['push_v_mean_m_s']:.2f}",
         "wt_top": f"{w0['wheel_top_mm']:.0f}",
         "paper_below_top": f"{w0['wheel_top_mm'] - paper.LONG_FINE_SHOULDER_MM[1]:.0f}",
-        "wt_loss": f"{f0['cycle_v_mean_m_s'] - w0['cycle_v_mean_m_s']:.2f}",
+        "wt_loss": f"{f0['push_v_mean_m_s'] - w0['push_v_mean_m_s']:.2f}",
         "rec_default": f"{s.default_recovery_s:g}", "rec_measured": f"{s.measured_recovery_s:g}",
         "rec_f_default": f"{r.loc[s.default_recovery_s, 'push_frequency_hz']:.2f}",
         "rec_f_measured": f"{r.loc[s.measured_recovery_s, 'push_frequency_hz']:.2f}",

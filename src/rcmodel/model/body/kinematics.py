@@ -74,6 +74,21 @@ class ArmKinematics:
     reachable: np.ndarray
 
 
+def travel_angle_deg(alpha_deg):
+    """The one converter from the hand's alpha to the angle along its travel [deg]:
+    (360 - alpha) mod 360, from top dead centre in the push direction.
+
+    Every ``catch_deg`` and ``release_deg`` the package emits is alpha (the hand on the rim at
+    absolute angle alpha + 90 deg; alpha grows towards the rear while the hand pushes towards
+    decreasing alpha). A measured angle "from the top, in the push direction" is this one: the
+    validation tables show it as ``catch_travel_deg`` / ``release_travel_deg``.
+
+    >>> float(travel_angle_deg(260.0)), float(travel_angle_deg(70.0))
+    (100.0, 290.0)
+    """
+    return np.mod(360.0 - np.asarray(alpha_deg, float), 360.0)
+
+
 def inclination(shoulder_x_m, shoulder_y_m, *, inc_form: str = "atan2"):
     """Annex ``inc`` [rad]: direction of the shoulder seen from the wheel centre.
 

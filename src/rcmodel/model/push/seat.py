@@ -127,7 +127,7 @@ def at_edge(point_mm, box_mm=search.SHOULDER_BOX_MM, tol_mm=1e-6) -> bool:
 
 def optimise(setup, params, *, x_mm=search.SHOULDER_BOX_MM["x"], y_mm=search.SHOULDER_BOX_MM["y"],
              steps_mm=(20.0, 2.0), refine=True) -> dict:
-    """Best shoulder for the cycle model's mean speed: ``{shoulder_mm, v_mean_m_s, at_box_edge,
+    """Best shoulder for the cycle model's mean speed: ``{shoulder_mm, v_mean_m_s, at_edge,
     on_seat_constraint, coarse, fine, refined, search_box_mm}``.
 
     With ``params.seat_constraint`` on, the grids cover the admissible part of the box only.
@@ -148,7 +148,7 @@ def optimise(setup, params, *, x_mm=search.SHOULDER_BOX_MM["x"], y_mm=search.SHO
 
     best = r.refined
     return {"shoulder_mm": [best[0], best[1]], "v_mean_m_s": best[2],
-            "at_box_edge": at_edge(best[:2], box),
+            "at_edge": at_edge(best[:2], box),
             "on_seat_constraint": bool(y_lo > y_mm[0] and abs(best[1] - y_lo) < 1e-6),
             "coarse": pack(r.coarse),
             "fine": pack(r.fine), "refined": pack(r.refined),

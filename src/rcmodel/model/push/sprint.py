@@ -242,7 +242,7 @@ class _Race:
     """Per-position outcome of :func:`_race`: finish time, finish speed, pushes, reason."""
 
     t_s: np.ndarray
-    v_end_m_s: np.ndarray
+    v_finish_m_s: np.ndarray
     pushes: np.ndarray
     reason: np.ndarray
     trace: list | None = None
@@ -381,7 +381,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                 v[p] = v_end[i]
                 if not v[p] > 0:
                     reason[p], alive[p] = "stalled", False
-    return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_end_m_s=v_fin, pushes=n_push,
+    return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_finish_m_s=v_fin, pushes=n_push,
                  reason=reason, trace=trace, rows=rows)
 
 
@@ -391,9 +391,7 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
     work = c.arms * stroke.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
     return {"push": k + 1, "t_catch_s": t0, "distance_catch_m": x0, "v_catch_m_s": v0,
             "v_release_m_s": float(v_rel), "v_mean_m_s": float(dist / (t_push + t_rec)),
-            "catch_alpha_deg": float(a_c), "release_alpha_deg": float(a_r),
-            "catch_deg": float(np.mod(360.0 - a_c, 360.0)),
-            "release_deg": float(np.mod(360.0 - a_r, 360.0)),
+            "catch_deg": float(a_c), "release_deg": float(a_r),
             "contact_arc_deg": float(n), "push_time_s": float(t_push),
             "recovery_time_s": float(t_rec), "push_frequency_hz": float(1 / (t_push + t_rec)),
             "relative_push_time": float(t_push / (t_push + t_rec)), "beta_deg": float(beta_deg),
@@ -405,7 +403,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     """The race from rest at one pelvis position [m] (default: ``seat.pelvis_mm``).
 
     Returns a :class:`PushSprintResult`; its summary holds ``t_100m_s`` (and ``t_200m_s``,
-    ``t_400m_s`` when the race is that long; ``t_s`` for ``distance_m``), ``v_end_m_s`` (speed at
+    ``t_400m_s`` when the race is that long; ``t_s`` for ``distance_m``), ``v_finish_m_s`` (speed at
     the line), ``v_max_m_s``, ``cycles`` (pushes started), ``push_frequency_hz`` (pushes per second
     of race), ``pelvis_mm``, ``beta_deg_range``; a seat with no race gives a ``reason``.
     """
@@ -442,15 +440,15 @@ def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
         if d < L:
             out[race.time_key(d)] = float(np.interp(d, x, t))
     last = pushes.iloc[-2] if len(pushes) > 1 else pushes.iloc[-1]   # the last complete cycle
-    out.update({race.time_key(L): t_fin, "t_s": t_fin, "v_end_m_s": float(v[-1]),
+    out.update({race.time_key(L): t_fin, "t_s": t_fin,
                 "v_finish_m_s": float(v[-1]), "v_max_m_s": float(v.max()),
-                "cycles": int(len(pushes)), "push_frequency_hz": len(pushes) / t_fin,
+                "pushes": int(len(pushes)), "push_frequency_hz": len(pushes) / t_fin,
                 "push_frequency_last_hz": float(last["push_frequency_hz"]),
                 "relative_push_time_last": float(last["relative_push_time"]),
                 "contact_arc_last_deg": float(last["contact_arc_deg"]),
                 "beta_deg_range": [float(pushes["beta_deg"].min()),
                                    float(pushes["beta_deg"].max())],
-                "torso_rule": rule, "model": "cycle"})
+                "torso_rule": rule, "model": "push"})
     return out
 
 
@@ -476,7 +474,7 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
 
     The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
-    pushes). Returns ``{"pelvis_mm", "t_100m_s" (or the distance's key), "t_s", "at_box_edge",
+    pushes). Returns ``{"pelvis_mm", "t_100m_s" (or the distance's key), "t_s", "at_edge",
     "coarse", "fine", "search_box_mm"}``.
     """
     race.check_distance(distance_m)
@@ -494,7 +492,7 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
 
     opt = search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
     out = dict(opt.refined)
-    out.update({"at_box_edge": opt.at_edge, "coarse": opt.coarse, "fine": opt.fine,
+    out.update({"at_edge": opt.at_edge, "coarse": opt.coarse, "fine": opt.fine,
                 "search_box_mm": opt.box_mm})
     return out
 
@@ -537,7 +535,7 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
     dv/dt = (n F_t(alpha_c - theta, v) R_rim / R_wheel - F_res(v)) / M, d theta/dt = v / R_wheel,
     with F_t computed from the kinematics at each requested alpha (no precomputed grid); the push
     ends at the release angle (an event), then dv/dt = -F_res(v) / M for the recovery time; the
-    finish is an event on the distance. Returns ``{"t_<L>m_s", "v_end_m_s", "pushes"}``.
+    finish is an event on the distance. Returns ``{"t_<L>m_s", "v_finish_m_s", "pushes"}``.
     Slow (a Python right-hand side); a test and benchmark reference.
     """
     from scipy.integrate import solve_ivp
@@ -561,7 +559,7 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
         sx, sy = kinematics.shoulder_from_pelvis(pelvis_x_m, pelvis_y_m, beta,
                                                  setup.athlete.torso_length_m)
         shoulder = (float(sx), float(sy))
-        a0 = np.deg2rad(p["catch_alpha_deg"])
+        a0 = np.deg2rad(p["catch_deg"])
         arc = np.deg2rad(p["contact_arc_deg"])
 
         def push_rhs(_t, y, a0=a0, shoulder=shoulder, beta=beta):
@@ -581,7 +579,7 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
                         rtol=rtol, atol=1e-10, max_step=0.05)
         t_now, (_, x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
         if sol.t_events[1].size:
-            return {race.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
+            return {race.time_key(L): t_now, "v_finish_m_s": float(v_now), "pushes": int(p["push"])}
         def line_coast(_t, y):
             return y[0] - L
         line_coast.terminal, line_coast.direction = True, 1
@@ -591,5 +589,5 @@ def reference_race(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, t
                         events=line_coast, rtol=rtol, atol=1e-10)
         t_now, (x_now, v_now) = float(sol.t[-1]), sol.y[:, -1]
         if sol.t_events[0].size:
-            return {race.time_key(L): t_now, "v_end_m_s": float(v_now), "pushes": int(p["push"])}
-    return {race.time_key(L): np.inf, "v_end_m_s": float(v_now), "pushes": len(pushes)}
+            return {race.time_key(L): t_now, "v_finish_m_s": float(v_now), "pushes": int(p["push"])}
+    return {race.time_key(L): np.inf, "v_finish_m_s": float(v_now), "pushes": len(pushes)}

@@ -4,9 +4,9 @@ A second model family beside the paper's (:mod:`rcmodel.model.paper.longdist`, w
 reproduction). The paper lets the hand push over the whole reach window once per wheel revolution at
 a constant speed; here the speed varies, the hands leave the rim, and catch and release are chosen.
 
-Both arms push (``params.cycle_arms = 2``), in phase, each with the joint torques of
+Both arms push (``params.push_arms = 2``), in phase, each with the joint torques of
 :mod:`rcmodel.model.body.strength` (one arm's shoulder and elbow). Our paper model's W is one arm's joint
-work set against the whole chair's resistance (:mod:`rcmodel.model.paper.cycle`); ``cycle_arms = 1`` is
+work set against the whole chair's resistance (:mod:`rcmodel.model.paper.cycle`); ``push_arms = 1`` is
 that reading.
 
 Push (hands on the rims; the hands follow the rim, so the joint speeds follow from dq/ds and the
@@ -105,7 +105,7 @@ def constants(setup, params) -> Constants:
     return Constants(
         rim_radius_m=setup.chair.rim_radius_m, wheel_radius_m=setup.chair.wheel_radius_m,
         mass_kg=effective_mass_kg(setup, params), f0_N=resistance_coefficients(setup)[0],
-        f2_N_s2_m2=resistance_coefficients(setup)[1], arms=int(params.cycle_arms),
+        f2_N_s2_m2=resistance_coefficients(setup)[1], arms=int(params.push_arms),
         hand_contact=params.hand_contact, grip_coefficient=params.grip_coefficient,
         out_of_plane_factor=params.out_of_plane_factor, sign_rule=params.sign_rule,
         velocity_scale=params.velocity_scale,
