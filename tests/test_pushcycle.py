@@ -20,7 +20,7 @@ def test_steady_cycle_work_equals_resistive_energy(paper):
     r = cruise.cruise(setup, params, 0.08, 0.332, trace=True)
     tr = r.trace
     f0, f2 = stroke.resistance_coefficients(setup)
-    v, x = tr["speed_m_s"].to_numpy(), tr["distance_m"].to_numpy()
+    v, x = tr["v_m_s"].to_numpy(), tr["distance_m"].to_numpy()
     f = f0 + f2 * v * v
     e_res = np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x))
     assert float(r.work_per_push_J) == pytest.approx(e_res, rel=5e-3)

@@ -26,7 +26,7 @@ def race(paper):
 
 def test_trace_time_monotone_and_distance_is_integral_of_speed(race):
     tr = race.trace_csv()
-    t, x, v = (tr[c].to_numpy() for c in ("time_s", "distance_m", "speed_m_s"))
+    t, x, v = (tr[c].to_numpy() for c in ("t_s", "distance_m", "v_m_s"))
     assert t[0] == 0.0 and x[0] == 0.0 and v[0] == 0.0           # from rest
     assert np.all(np.diff(t) > 0)
     assert np.all(np.diff(x) >= 0) and np.all(v >= 0)
@@ -128,10 +128,10 @@ def test_cli_json_and_csv_contract(tmp_path, capsys):
     assert isinstance(js["pushes"], int)
     with out.open(newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ["time_s", "distance_m", "speed_m_s", "phase"]
+    assert list(rows[0]) == ["t_s", "distance_m", "v_m_s", "phase"]
     assert {r["phase"] for r in rows} == {"push", "recovery"}
     assert float(rows[-1]["distance_m"]) == pytest.approx(100.0)
-    assert float(rows[-1]["time_s"]) == pytest.approx(js["t_100m_s"], rel=1e-9)
+    assert float(rows[-1]["t_s"]) == pytest.approx(js["t_100m_s"], rel=1e-9)
     # push frequency: cycles over the time they take (an independent count from the trace)
     ph = [r["phase"] for r in rows]
     pushes = sum(1 for i in range(len(ph)) if ph[i] == "push" and (i == 0 or ph[i - 1] != "push"))

@@ -203,7 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model push: "
-                   "the speed trace (time_s, distance_m, speed_m_s, phase)")
+                   "the speed trace (t_s, distance_m, v_m_s, phase)")
     p.set_defaults(func=cmd_sprint)
     return parser
 

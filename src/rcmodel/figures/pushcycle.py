@@ -20,11 +20,11 @@ MODEL_COLOURS = {"paper": "#7f7f7f", "push": "#000000"}
 def stroke_speed(trace, *, v_paper_m_s=None, title=None) -> go.Figure:
     """Speed within one cruising cycle, coloured by phase (push, recovery).
 
-    ``trace`` is a DataFrame with ``time_s``, ``speed_m_s`` and ``phase``; ``v_paper_m_s`` draws the
+    ``trace`` is a DataFrame with ``t_s``, ``v_m_s`` and ``phase``; ``v_paper_m_s`` draws the
     paper model's constant cruising speed for comparison.
     """
     fig = go.Figure()
-    _phase_lines(fig, trace["time_s"].to_numpy(), trace["speed_m_s"].to_numpy(),
+    _phase_lines(fig, trace["t_s"].to_numpy(), trace["v_m_s"].to_numpy(),
                  trace["phase"].to_numpy())
     if v_paper_m_s is not None:
         fig.add_hline(y=v_paper_m_s, line={"color": MODEL_COLOURS["paper"], "dash": "dash"},
@@ -70,10 +70,13 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
               ("push_frequency_hz", "push frequency [Hz]"))
     fig = make_subplots(rows=1, cols=3, subplot_titles=[p[1] for p in panels],
                         horizontal_spacing=0.08)
+    v = pushes["v_mean_m_s"].to_numpy(float)
+    span = [float(np.nanmin(v)), float(np.nanmax(v))] if v.size else [0.0, 1.0]
+    measured_name = "measured: value (dotted) and spread (band); hover for the source"
     for i, (q, _) in enumerate(panels, start=1):
         fig.add_trace(go.Scatter(x=pushes["v_mean_m_s"], y=pushes[q], mode="markers+lines",
                                  marker={"size": 5, "color": "black"}, line={"width": 1},
-                                 name="cycle model, each push", showlegend=i == 1,
+                                 name="push–recovery model, each push", showlegend=i == 1,
                                  legendgroup="model"), row=1, col=i)
         for _, r in measured[measured["quantity"] == q].iterrows():
             lo, hi = cycle_validation.spread_bounds(r)
@@ -82,15 +85,24 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
             label = f"{r['source_key']} ({r['certainty']}): {r['condition']}"
             fig.add_hrect(y0=lo, y1=hi, fillcolor="#2ca02c", opacity=0.12, line_width=0,
                           row=1, col=i)
-            fig.add_hline(y=r["value"] if np.isfinite(r["value"]) else 0.5 * (lo + hi),
-                          line={"color": "#2ca02c", "dash": "dot"}, row=1, col=i)
-            fig.add_trace(go.Scatter(x=[None], y=[None], mode="lines", name=label[:90],
-                                     line={"color": "#2ca02c", "dash": "dot"}), row=1, col=i)
-        fig.update_xaxes(title_text="mean speed of the push cycle [m/s]", row=1, col=i)
-    fig.update_layout(template="plotly_white", height=520,
-                      title=title or "Timing against speed (measured: speed not reported, bands)",
-                      legend={"orientation": "h", "y": -0.3, "font": {"size": 10}},
-                      margin={"t": 70, "b": 40})
+            level = r["value"] if np.isfinite(r["value"]) else 0.5 * (lo + hi)
+            # the measured level as a trace (a hover with its source), all in one legend entry
+            fig.add_trace(go.Scatter(x=span, y=[level, level], mode="lines", name=measured_name,
+                                     line={"color": "#2ca02c", "dash": "dot"},
+                                     legendgroup="measured", showlegend=False,
+                                     hovertemplate=f"{label[:120]}: %{{y:.3g}}<extra></extra>"),
+                          row=1, col=i)
+    fig.add_trace(go.Scatter(x=[None], y=[None], mode="lines", name=measured_name,
+                             line={"color": "#2ca02c", "dash": "dot"}, legendgroup="measured"),
+                  row=1, col=1)
+    # one x-axis title under the middle panel: the three are the same quantity
+    fig.update_xaxes(title_text="mean speed of the push cycle [m/s]", row=1, col=2)
+    fig.update_layout(template="plotly_white", height=460,
+                      title={"text": title or ("Timing against speed<br><sub>measured: the speed "
+                                               "was not reported, so each value is a band</sub>"),
+                             "x": 0.01, "xanchor": "left"},
+                      legend={"orientation": "h", "y": -0.22, "yanchor": "top", "x": 0},
+                      margin={"t": 90, "b": 40})
     return fig
 
 
@@ -141,13 +153,13 @@ def sprint_curves(push_result, paper_result=None, reference=None, *, title=None)
     :class:`rcmodel.model.paper.sprint.SprintResult` added as a dashed grey line.
     """
     fig = speed_curve(push_result, reference=reference, title=title or (
-        f"{push_result.distance_m:g} m from rest: the push–recovery model (black, every sample) "
-        "and the paper model (dashed)"))
+        f"{push_result.distance_m:g} m from rest: the push–recovery model (black)<br>"
+        "<sub>and the paper model (dashed grey), against published races</sub>"),
+        label="push–recovery model")
     if paper_result is not None:
         tr = paper_result.trace()
         s = paper_result.summary
-        name = f"paper model, pelvis ({s['pelvis_mm'][0]:g}, {s['pelvis_mm'][1]:g}) mm: " \
-               f"{s['t_s']:.2f} s"
+        name = f"paper model: {s['t_s']:.2f} s, pelvis ({s['pelvis_mm'][0]:.0f}, {s['pelvis_mm'][1]:.0f}) mm"
         line = {"color": MODEL_COLOURS["paper"], "dash": "dash", "width": 2}
         fig.add_trace(go.Scatter(x=tr["t_s"], y=tr["v_m_s"], mode="lines", name=name, line=line,
                                  legendgroup="paper"), row=1, col=1)
@@ -156,6 +168,11 @@ def sprint_curves(push_result, paper_result=None, reference=None, *, title=None)
         t_end = max(float(s["t_s"]), float(push_result.summary["t_s"]))
         fig.update_xaxes(range=[0, 1.05 * t_end], row=1, col=1)
     return fig
+
+
+def _short(text, n: int) -> str:
+    text = str(text)
+    return text if len(text) <= n else text[: n - 1].rstrip() + "…"
 
 
 def validation_ratios(table, *, title=None) -> go.Figure:
@@ -168,8 +185,14 @@ def validation_ratios(table, *, title=None) -> go.Figure:
     ref = np.where(np.isfinite(t["measured_value"]), t["measured_value"],
                    0.5 * (t["measured_low"] + t["measured_high"]))
     ref = np.where(ref == 0, np.nan, ref)
-    labels = [f"{q} — {s} ({c}): {cond[:38]}" for q, s, c, cond in
+    # two short lines per row (the quantity; its source and certainty code, small): a label of
+    # one long line took the whole width and left the plot a few pixels (the condition is in
+    # the hover text and in the table beside the figure)
+    labels = [f"{_short(q, 34)}<br><span style='font-size:10px'>{_short(f'{s} ({c}): {cond}', 40)}"
+              "</span>" for q, s, c, cond in
               zip(t["quantity"], t["source"], t["certainty"], t["condition"], strict=True)]
+    hover = [f"{q}<br>{s} ({c}): {cond}" for q, s, c, cond in
+             zip(t["quantity"], t["source"], t["certainty"], t["condition"], strict=True)]
     fig = go.Figure()
     lo, hi = t["measured_low"].to_numpy() / ref, t["measured_high"].to_numpy() / ref
     fig.add_trace(go.Bar(y=labels, x=np.where(np.isfinite(hi - lo), hi - lo, 0), base=lo,
@@ -178,11 +201,18 @@ def validation_ratios(table, *, title=None) -> go.Figure:
     for name, sym in (("paper", "diamond"), ("push", "circle")):
         fig.add_trace(go.Scatter(y=labels, x=t[f"{name}_model"].to_numpy() / ref, mode="markers",
                                  marker={"symbol": sym, "size": 11, "color": MODEL_COLOURS[name]},
+                                 customdata=hover,
+                                 hovertemplate="%{customdata}<br>model / measured %{x:.2f}<extra></extra>",
                                  name={"paper": "paper model", "push": "push-recovery model"}[
                                      name]))
     fig.add_vline(x=1, line={"color": "#2ca02c"})
-    fig.update_layout(template="plotly_white", height=110 + 34 * len(labels),
+    fig.update_layout(template="plotly_white", height=150 + 44 * len(labels),
                       title=title or "Model / measured (1 = agreement)",
-                      xaxis={"type": "log", "title": "model / measured"},
-                      legend={"orientation": "h", "y": -0.12}, margin={"l": 640, "t": 60})
+                      xaxis={"type": "log", "title": "model / measured (log scale)",
+                             "tickvals": [0.1, 0.2, 0.5, 1, 2, 5, 10],
+                             "ticktext": ["0.1", "0.2", "0.5", "1", "2", "5", "10"]},
+                      yaxis={"automargin": True, "autorange": "reversed"},
+                      legend={"orientation": "h", "y": -60 / (150 + 44 * len(labels)),
+                              "yanchor": "top"},
+                      margin={"l": 10, "r": 20, "t": 60, "b": 50})
     return fig

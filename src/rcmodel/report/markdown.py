@@ -133,7 +133,7 @@ def _sprint_section(result: dict) -> str:
     ]
     text = md_table(["pelvis", "X, Y [mm]", "100 m time [s]", "v_max [m/s]", "torso angle"], rows)
     if opt.get("at_edge"):
-        box = opt["box_mm"]
+        box = opt["search_box_mm"]
         text += (f"\n\nThe best pelvis lies on the edge of the search box (X {box['x'][0]:g} to "
                  f"{box['x'][1]:g} mm, Y {box['y'][0]:g} to {box['y'][1]:g} mm): the "
                  "unconstrained optimum is outside it.")
@@ -190,7 +190,7 @@ def _push_section(result: dict) -> str:
         v = lg["seat"].get("v_max_m_s")
         paper = [_num(v), f"{_num(v)} (constant)",
                  _num(pm.get("seat_push_frequency_hz"), 2),
-                 _edge(lg["best"].get("shoulder_mm"), pm.get("best_at_box_edge")),
+                 _edge(lg["best"].get("shoulder_mm"), pm.get("best_at_edge")),
                  _num(lg["best"].get("v_max_m_s")),
                  (md_text(sp["seat"]["error"], 200) if "error" in sp["seat"]
                   else _num(sp["seat"].get("t_100m_s"), 2))]

@@ -132,7 +132,7 @@ def push_result(setup: Setup, params: Params, *, quick: bool = False,
         v, best_mm = paper["seat"].get("v_max_m_s"), paper["best"].get("shoulder_mm")
         out["paper_model"] = {
             "seat_push_frequency_hz": None if v is None else v / resistance.cycle_distance_m(setup),
-            "best_at_box_edge": None if best_mm is None else push_seat.at_edge(best_mm),
+            "best_at_edge": None if best_mm is None else push_seat.at_edge(best_mm),
         }
     return out
 
@@ -172,7 +172,7 @@ def sprint_result(setup: Setup, params: Params, *, quick: bool = False) -> dict:
         "steps_mm": list(steps), "refine": not quick,
         "seat": _race_summary(seat_race, setup.seat.pelvis_mm),
         "optimum": {"coarse": opt.coarse, "fine": opt.fine, "refined": opt.refined,
-                    "box_mm": opt.box_mm, "at_edge": opt.at_edge},
+                    "search_box_mm": opt.box_mm, "at_edge": opt.at_edge},
         "best": _race_summary(best_race, best_pelvis),
         "wheelie": None if isinstance(best_race, str) else wheelie.check_race(setup, best_race).to_dict(),
     }

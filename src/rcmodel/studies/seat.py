@@ -161,7 +161,7 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
     """The cruising cycle at ``shoulder_mm`` for several minimum recovery times (``recovery_min_s``).
 
     Columns: ``recovery_min_s, push_frequency_hz, relative_push_time, contact_arc_deg,
-    v_mean_m_s, recovery_time_s`` at the shoulder, and ``best_shoulder_mm`` / ``best_at_box_edge``
+    v_mean_m_s, recovery_time_s`` at the shoulder, and ``best_shoulder_mm`` / ``best_at_edge``
     (the cycle model's best shoulder on a coarse ``optimum_steps_mm`` search without refinement,
     seat constraint off). ``values_s`` default: :func:`recovery_values_s`.
     """
@@ -176,7 +176,7 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
                      **{k: c[k] for k in ("push_frequency_hz", "relative_push_time",
                                           "contact_arc_deg", "v_mean_m_s", "recovery_time_s")},
                      "best_shoulder_mm": best["shoulder_mm"],
-                     "best_at_box_edge": best["at_edge"]})
+                     "best_at_edge": best["at_edge"]})
     return pd.DataFrame(rows)
 
 
@@ -322,6 +322,6 @@ def texts(s: SeatStudy) -> dict:
         "rec_v_measured": f"{r.loc[s.measured_recovery_s, 'v_mean_m_s']:.2f}",
         "rec_inside": ", ".join(f"{v:g}" for v in inside) + " s" if len(inside) else "none",
         "band": f"{lo:.1f}–{hi:.1f}",
-        "rec_n_edge": str(int(s.recovery["best_at_box_edge"].sum())),
+        "rec_n_edge": str(int(s.recovery["best_at_edge"].sum())),
         "rec_n": str(len(s.recovery)),
     }

@@ -218,9 +218,9 @@ def _trace(c, sub, v_tr, t_push, dur, n, hold_speed, samples):
         vr, xr = coast(v[-1], ts, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
     d_push = c.wheel_radius_m * theta
     return pd.DataFrame({
-        "time_s": np.concatenate([time, t_push[0] + ts]),
+        "t_s": np.concatenate([time, t_push[0] + ts]),
         "distance_m": np.concatenate([d_push, d_push[-1] + xr]),
-        "speed_m_s": np.concatenate([v, vr]),
+        "v_m_s": np.concatenate([v, vr]),
         "phase": ["push"] * j + ["recovery"] * samples,
         "alpha_deg": np.concatenate([sub.alpha_deg[0, :j], np.full(samples, np.nan)]),
     })
@@ -240,7 +240,7 @@ def cruise(setup, params, shoulder_x_m, shoulder_y_m, *, catch_deg=None, release
     hold_speed : bool
         The constant-speed limit (infinite inertia): the energy balance alone.
     trace : bool
-        Attach the first position's cycle as a table (time_s, distance_m, speed_m_s, phase,
+        Attach the first position's cycle as a table (t_s, distance_m, v_m_s, phase,
         alpha_deg).
     quadrature : {"simpson", "nodes"}
         ``nodes`` sums one point per degree like the paper (only with ``hold_speed``).

@@ -200,7 +200,7 @@ class _Decisions:
 class PushSprintResult:
     """One race of the push-recovery model.
 
-    ``trace_table``: time_s, distance_m, speed_m_s, phase (``push``/``recovery``), one row per
+    ``trace_table``: t_s, distance_m, v_m_s, phase (``push``/``recovery``), one row per
     sample, the finish last. ``pushes``: one row per push (catch time and speed, release speed,
     mean speed of the cycle, catch and release angles, push and recovery times, cycle frequency,
     torso angle, work of the push). ``summary``: the JSON result. ``reason`` is '' or a code of
@@ -226,12 +226,12 @@ class PushSprintResult:
         return f"pelvis ({x:g}, {y:g}) mm: {REASONS[self.reason]} (push-recovery model)"
 
     def trace(self):
-        """The trace with the paper model's column names (t_s, distance_m, v_m_s, phase)."""
-        return self.trace_table.rename(columns={"time_s": "t_s", "speed_m_s": "v_m_s"})
+        """The trace, with the paper model's column names (t_s, distance_m, v_m_s, phase)."""
+        return self.trace_table
 
     def trace_csv(self):
-        """The trace as the CLI writes it: time_s, distance_m, speed_m_s, phase."""
-        return self.trace_table[["time_s", "distance_m", "speed_m_s", "phase"]].round(9)
+        """The trace as the CLI writes it: t_s, distance_m, v_m_s, phase."""
+        return self.trace_table[["t_s", "distance_m", "v_m_s", "phase"]].round(9)
 
     def to_dict(self) -> dict:
         return dict(self.summary)
@@ -404,7 +404,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
 
     Returns a :class:`PushSprintResult`; its summary holds ``t_100m_s`` (and ``t_200m_s``,
     ``t_400m_s`` when the race is that long; ``t_s`` for ``distance_m``), ``v_finish_m_s`` (speed at
-    the line), ``v_max_m_s``, ``cycles`` (pushes started), ``push_frequency_hz`` (pushes per second
+    the line), ``v_max_m_s``, ``pushes`` (pushes started), ``push_frequency_hz`` (pushes per second
     of race), ``pelvis_mm``, ``beta_deg_range``; a seat with no race gives a ``reason``.
     """
     import pandas as pd
@@ -417,7 +417,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
     pelvis_mm = (px * 1000, py * 1000)
     r = _race(setup, params, np.array([px]), np.array([py]), L, rule, keep_trace=True)
     reason = str(r.reason[0])
-    cols = ["time_s", "distance_m", "speed_m_s", "phase"]
+    cols = ["t_s", "distance_m", "v_m_s", "phase"]
     if reason:
         return PushSprintResult(pelvis_mm=pelvis_mm, distance_m=L, torso_rule=rule,
                                 start_rule="rest", trace_table=pd.DataFrame(columns=cols),
@@ -433,7 +433,7 @@ def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, 
 
 
 def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
-    t, x, v = (trace[c].to_numpy() for c in ("time_s", "distance_m", "speed_m_s"))
+    t, x, v = (trace[c].to_numpy() for c in ("t_s", "distance_m", "v_m_s"))
     t_fin = float(t[-1])
     out = {"pelvis_mm": [round(pelvis_mm[0], 6), round(pelvis_mm[1], 6)], "distance_m": L}
     for d in REPORTED_M:
