@@ -205,7 +205,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model push: "
                    "the speed trace (t_s, distance_m, v_m_s, phase)")
     p.set_defaults(func=cmd_sprint)
+    _add_seat(sub)
     return parser
+
+
+def _add_seat(sub) -> None:
+    """``rcmodel seat``: the seat a builder sets, from the posture model (rcmodel.studies.seat_answer)."""
+    p = sub.add_parser("seat", help="where to sit: hip X, Y from the rear axle and the trunk angle, "
+                                    "inside the rules and the chair, with the 1 % region")
+    _common(p)
+    p.add_argument("--event", choices=("long", "sprint"), default="long",
+                   help="long: cruising speed; sprint: 100 m from rest")
+    p.add_argument("--model", type=_model(("paper", "push")), default="paper", help=MODEL_HELP)
+    p.add_argument("--quick", action="store_true", help="coarser grids (a few mm less precise)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(func=cmd_seat)
+
+
+def cmd_seat(args) -> int:
+    from rcmodel.studies import seat_answer
+
+    setup, params = load(args.athlete, args.params)
+    out = seat_answer.answer(setup, params, args.event, args.model, quick=args.quick)
+    if args.json:
+        _emit_json(out)
+        return 0
+    key = "v_mean_m_s" if args.event == "long" else "t_100m_s"
+    w = out["within_1pct_mm"]
+    print(f"{out['athlete']} ({out['posture']}), {args.event}, {args.model} model: hip "
+          f"({out['seat_mm'][0]:.0f}, {out['seat_mm'][1]:.0f}) mm from the rear axle, trunk "
+          f"{out['trunk_deg']:.1f} deg, shoulder ({out['shoulder_mm'][0]:.0f}, "
+          f"{out['shoulder_mm'][1]:.0f}) mm, {key} {out[key]:.3f}; held by "
+          f"{', '.join(out['active_constraints']) or 'the optimum itself'}; within 1 %: x "
+          f"{w['x'][0]:.0f}..{w['x'][1]:.0f}, y {w['y'][0]:.0f}..{w['y'][1]:.0f} mm")
+    return 0
 
 
 def cmd_kinematics(args) -> int:

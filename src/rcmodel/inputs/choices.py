@@ -27,6 +27,7 @@ CHOICES: dict[str, tuple[str, ...]] = {
     "contact_rule": ("optimal", "window"),
     "recovery_rule": ("joints", "revolution"),
     "seat_constraint": ("none", "wheel_top"),
+    "drag_posture": ("frontal_area", "forte_range", "fixed"),
 }
 
 #: (choice, name) -> one line saying what the name means (the methods page explains each).
@@ -65,6 +66,11 @@ DESCRIPTIONS: dict[tuple[str, str], str] = {
     ("seat_constraint", "none"): "cycle model seat search: no constraint beyond the box",
     ("seat_constraint", "wheel_top"): "cycle model seat search: shoulder no lower than the "
                                       "wheel top (assumption)",
+    ("drag_posture", "frontal_area"): "posture seat search: drag area + 30 % from trunk down to up "
+                                      "(MacLeish et al. 1993), anchored at the file's value",
+    ("drag_posture", "forte_range"): "posture seat search: drag area 0.24-0.41 m2 from trunk down "
+                                     "to up (Forte et al. 2018 CFD range)",
+    ("drag_posture", "fixed"): "posture seat search: the file's drag area at every trunk angle",
 }
 
 
@@ -73,3 +79,15 @@ def check(choice: str, name: str) -> str:
     if name not in CHOICES[choice]:
         raise InputError(f"{choice} = {name!r}: allowed {', '.join(CHOICES[choice])}")
     return name
+
+
+def spelled(value, spellings: dict[str, str], where: str) -> str:
+    """The stored name of a text field with accepted ``spellings`` (``{"f": "female", ...}``,
+    case-insensitive), else ``InputError`` naming ``where``, the value and the allowed names."""
+    from rcmodel.inputs.safeyaml import show
+
+    allowed = {k.lower(): v for k, v in spellings.items()}
+    key = value.strip().lower() if isinstance(value, str) else None
+    if key not in allowed:
+        raise InputError(f"{where} = {show(value)}: allowed {', '.join(spellings)}")
+    return allowed[key]

@@ -100,3 +100,51 @@ def energy_needed(setup, v_m_s):
     v = np.asarray(v_m_s, float)
     out = e0 + e2 * v * v
     return float(out) if out.ndim == 0 else out
+
+
+#: Drag-area ends of the ``drag_posture`` rules: MacLeish et al. 1993 (JRRD 30(2):233-249, scale model
+#: in a wind tunnel: frontal area about +30 % with the trunk up; certainty A) and Forte et al. 2018
+#: (PLoS ONE 13(2):e0193658, CFD on a scanned sprinter: C_dA 0.24-0.41 m2 across the stroke; A).
+TRUNK_UP_FRONTAL_GAIN = 0.30
+FORTE_DRAG_AREA_M2 = (0.24, 0.41)
+
+
+def trunk_height_m(beta_rad, torso_m, trunk_depth_m):
+    """Height of the trunk's frontal projection [m]: h(beta) = L |sin(beta)| + d cos(beta) (a band of
+    length L and depth d at beta to the horizontal, seen from ahead; head-down shows as much as up)."""
+    beta = np.asarray(beta_rad, float)
+    return torso_m * np.abs(np.sin(beta)) + trunk_depth_m * np.cos(beta)
+
+
+def posture_drag_area(setup, rule, beta_rad, torso_m, trunk_depth_m):
+    """C_d A [m^2] at trunk angle beta for the ``drag_posture`` rule (``Params.drag_posture``).
+
+    With s(beta) = (h(beta) - h_ref) / (h(90 deg) - h(0)) the trunk's projected height
+    (:func:`trunk_height_m`) as a share of its rise from lying (beta = 0) to upright:
+
+    ``frontal_area`` (default)
+        C_dA = C_dA_file (1 + 0.30 s), h_ref = h(seat.torso_deg): the file's drag area holds at the
+        file's trunk angle and grows by MacLeish et al.'s +30 % from trunk down to trunk up (C_d
+        held constant: a frontal-area model). ASSUMPTION: the +30 % spread linearly over the
+        projected trunk height between beta = 0 and 90 deg (the study's angles are not in the abstract).
+    ``forte_range``
+        C_dA = 0.24 + 0.17 s, h_ref = h(0): Forte et al.'s CFD range across the stroke put on the
+        trunk angle (ASSUMPTION: the study varies arm and trunk together; which phase has the most
+        drag is not in the abstract).
+    ``fixed``
+        the file's drag area at every beta (the paper's model, :func:`drag_area`).
+    """
+    base = drag_area(setup)
+    if rule == "fixed":
+        return np.full(np.shape(beta_rad), base) if np.ndim(beta_rad) else base
+    span = trunk_height_m(np.pi / 2, torso_m, trunk_depth_m) - trunk_height_m(0.0, torso_m, trunk_depth_m)
+    h = trunk_height_m(beta_rad, torso_m, trunk_depth_m)
+    if rule == "frontal_area":
+        ref = trunk_height_m(np.deg2rad(setup.seat.torso_deg), torso_m, trunk_depth_m)
+        out = base * (1.0 + TRUNK_UP_FRONTAL_GAIN * (h - ref) / span)
+    elif rule == "forte_range":
+        lo, hi = FORTE_DRAG_AREA_M2
+        out = lo + (hi - lo) * (h - trunk_height_m(0.0, torso_m, trunk_depth_m)) / span
+    else:
+        raise ValueError(f"drag_posture = {rule!r}: allowed frontal_area, forte_range, fixed")
+    return float(out) if np.ndim(out) == 0 else out

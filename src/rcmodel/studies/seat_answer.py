@@ -1,0 +1,118 @@
+"""Where should this athlete sit? The posture seat search for one event and one model family.
+
+:func:`answer` runs :func:`rcmodel.model.seat.search` with the family's objective: for a trunk angle
+beta and many hips, the setup takes that trunk (``seat.torso_deg``, ``limits.torso_deg`` = [beta, beta])
+and the posture's drag area (:func:`rcmodel.model.body.resistance.posture_drag_area`, rule
+``params.drag_posture``), and the shoulder follows the hip (:func:`rcmodel.model.body.posture.shoulder_m`):
+
+========  ===================================================  =====================================
+event     paper family                                         push family
+========  ===================================================  =====================================
+long      v_max of the fixed shoulder (longdist.max_speed)     cruising mean speed (push.seat)
+sprint    100 m time, trunk held at beta (torso_rule fixed)    100 m time, trunk held at beta
+========  ===================================================  =====================================
+
+The sprint holds one trunk angle through the race (``fixed``) so that the drag area and the trunk
+agree (the families' ``cycle`` rule re-sets beta each cycle for the arm's work alone, with one drag
+area); the trunk moves 7.8 deg in racing (Ridgway et al. 1988, posture-recovery.md sec. 1), so a held
+trunk is the nearer reading of a race.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from rcmodel.errors import InputError
+from rcmodel.model import seat as seat_search
+from rcmodel.model.body import posture, resistance
+from rcmodel.model.paper import longdist
+from rcmodel.model.paper import sprint as paper_sprint
+from rcmodel.model.push import seat as push_seat
+from rcmodel.model.push import sprint as push_sprint
+
+EVENTS = ("long", "sprint")
+MODELS = ("paper", "push")
+#: Hip grid steps [mm] (map, fine) per (event, model): the push family's sprint integrates every push,
+#: so its map is coarser (run times in the book's seat page and the closing note of issue 24).
+STEPS_MM = {("long", "paper"): (5.0, 1.0), ("long", "push"): (10.0, 2.0),
+            ("sprint", "paper"): (10.0, 2.0), ("sprint", "push"): (25.0, 5.0)}
+QUICK_STEPS_MM = {("long", "paper"): (10.0, 2.0), ("long", "push"): (20.0, 5.0),
+                  ("sprint", "paper"): (20.0, 5.0), ("sprint", "push"): (50.0, 10.0)}
+#: Fewer trunk offsets for the push family's sprint (each one is a set of integrated races).
+SPRINT_PUSH_OFFSETS_DEG = (0.0, 5.0, 15.0, 30.0, 60.0)
+
+
+def trunk_setup(setup, params, body, beta_deg: float):
+    """The setup with the trunk held at ``beta_deg`` and the posture's drag area there."""
+    cda = resistance.posture_drag_area(setup, params.drag_posture, np.deg2rad(beta_deg),
+                                       body.torso_m, body.trunk_depth_m)
+    return dataclasses.replace(
+        setup, seat=dataclasses.replace(setup.seat, torso_deg=float(beta_deg)),
+        limits=dataclasses.replace(setup.limits, torso_deg=(float(beta_deg), float(beta_deg))),
+        environment=dataclasses.replace(setup.environment, drag_area_m2=float(cda)))
+
+
+def objective(setup, params, event: str, model: str):
+    """``f(beta_deg, hip_x_mm, hip_y_mm)``: the family's speed (long) or 100 m time (sprint)."""
+    body = posture.body(setup)
+
+    def f(beta_deg, hx_mm, hy_mm):
+        s = trunk_setup(setup, params, body, beta_deg)
+        hx, hy = np.asarray(hx_mm, float) / 1000, np.asarray(hy_mm, float) / 1000
+        if event == "long":
+            sx, sy = posture.shoulder_m(body, hx, hy, beta_deg)
+            if model == "paper":
+                return longdist.max_speed(s, params, sx, sy).v_max_m_s
+            return push_seat.cruise_positions(s, params, sx, sy)["v_mean_m_s"]
+        if model == "paper":   # the sprint's pelvis X counts backwards from the axle
+            return paper_sprint.simulate_many(s, params, -hx, hy, torso_rule="fixed",
+                                              dtype=np.float64).t_s
+        return push_sprint.race_time(s, params, -hx, hy, torso_rule="fixed")
+
+    return f
+
+
+def answer(setup, params, event: str = "long", model: str = "paper", *, quick: bool = False) -> dict:
+    """The seat for one athlete, event and model family, JSON-ready (the ``rcmodel seat`` contract)."""
+    if event not in EVENTS:
+        raise InputError(f"--event {event!r}: allowed {', '.join(EVENTS)}")
+    if model not in MODELS:
+        raise InputError(f"--model {model!r}: allowed {', '.join(MODELS)}")
+    steps = (QUICK_STEPS_MM if quick else STEPS_MM)[(event, model)]
+    offsets = SPRINT_PUSH_OFFSETS_DEG if (event, model) == ("sprint", "push") else \
+        seat_search.MAP_OFFSETS_DEG
+    t0 = time.perf_counter()
+    opt = seat_search.search(setup, objective(setup, params, event, model), maximise=event == "long",
+                             steps_mm=steps, offsets_deg=offsets)
+    run_s = time.perf_counter() - t0
+    body = posture.body(setup)
+    hy_m = opt.seat_mm[1] / 1000
+    thigh = float(np.rad2deg(posture.thigh_angle_rad(setup, body, hy_m)))
+    key = "v_mean_m_s" if event == "long" else "t_100m_s"
+    cda = trunk_setup(setup, params, body, opt.trunk_deg).environment.drag_area_m2
+    return {
+        "event": event, "model": model, "athlete": setup.name, "params": params.name,
+        "posture": body.posture,
+        "seat_mm": [round(v, 1) for v in opt.seat_mm],
+        "trunk_deg": round(opt.trunk_deg, 2),
+        "shoulder_mm": [round(v, 1) for v in opt.shoulder_mm],
+        key: round(opt.value, 4),
+        "active_constraints": list(opt.active_constraints),
+        "held_by": opt.held_by,
+        "within_1pct_mm": _rounded(opt.within_mm["within_1pct_mm"]),
+        "within_0p5pct_mm": _rounded(opt.within_mm["within_0p5pct_mm"]),
+        "seat_surface_above_ground_mm": round(posture.seat_surface_mm(body, hy_m,
+                                                                      setup.chair.wheel_radius_m), 1),
+        "axle_ahead_of_seat_back_mm": round(1000 * body.hip_ahead_of_back_m - opt.seat_mm[0], 1),
+        "thigh_deg": round(thigh, 2),
+        "drag_area_m2": round(float(cda), 4), "drag_posture": params.drag_posture,
+        "region_mm": opt.bounds, "estimated_fields": list(body.estimated),
+        "grid_steps_mm": list(steps), "evaluations": opt.evaluations, "run_s": round(run_s, 2),
+    }
+
+
+def _rounded(region: dict) -> dict:
+    return {k: [None if v is None else round(v, 1) for v in pair] for k, pair in region.items()}
