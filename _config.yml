@@ -87,6 +87,9 @@ sphinx:
     # logs "Got invalid theme mode: . Resetting to auto." to the browser console.
     html_context:
       default_mode: auto
+    # Quotes and ellipses only: Sphinx's default also turns "--" into an en-dash, so a command
+    # glued or typed in the prose ("rcmodel sweep --grid ...") would no longer run when copied.
+    smartquotes_action: qe
     # "DESIGN.md" or "literature.md" must not become links to web hosts
     myst_linkify_fuzzy_links: false
     bibtex_reference_style: author_year

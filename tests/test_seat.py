@@ -168,7 +168,9 @@ def test_figures_take_results_only(paper_study):
 
     s = paper_study
     f1 = figs.seat_optima(s.free, s.wheel_top, s.scans)
-    assert len(f1.data) == 3 + (1 if len(s.scans) else 0)
+    drawn = [t for t in f1.data if list(t.x) != [None]]  # without the legend-only entries
+    assert len(drawn) == 3 + (1 if len(s.scans) else 0)
+    assert sum(t.showlegend is not False for t in f1.data) <= 8  # athletes + one key per mark
     f2 = figs.edge_scan(s.scans)
     assert list(f2.data[0].y) == list(s.scans["v_mean_m_s"])
     f3 = figs.recovery_sensitivity(s.recovery, s.band_hz, default_s=s.default_recovery_s,

@@ -11,13 +11,20 @@ page the test asserts:
 * no uncaught exception (``pageerror``) and no console message of type ``error``;
 * every ``.plotly-graph-div`` contains a ``.main-svg`` (the figure was drawn by plotly.js);
 * every Sphinx math element was typeset by the site's own MathJax (``mjx-container``);
-* no request goes to a host other than 127.0.0.1, except ``REQUEST_HOST_ALLOWLIST``.
+* no request goes to a host other than 127.0.0.1, except ``REQUEST_HOST_ALLOWLIST``;
+* every Plotly subplot has a plotting area at least ``MIN_PLOT_PX`` wide and tall (read from
+  plotly.js's own layout, ``_fullLayout``: labels that take the whole width leave a 2 px plot),
+  no figure draws the text "new text" (an annotation without text), and no figure title or axis
+  title overlaps another title or runs out of its figure;
+* no table is wider than the article column unless it sits in a horizontally scrollable box;
+* the prose passes :func:`check_site.text_problems` (no raw MyST role, no template leftover).
 
 A full-page screenshot of each page is written to ``_build/screenshots/`` for humans to look at.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 from pathlib import Path
@@ -36,6 +43,8 @@ SCREENSHOTS = ROOT / "_build" / "screenshots"
 #: are served from the site's own ``_static`` (see book/_ext/rcmodel_book.py), and the theme's
 #: fonts and icons are vendored by pydata-sphinx-theme. Add a host here only with a reason.
 REQUEST_HOST_ALLOWLIST: frozenset[str] = frozenset()
+#: Smallest plotting area a reader can read a curve in, each way [px].
+MIN_PLOT_PX = 40
 SKIP_PARTS = {"_static", "_sources"}
 SKIP_PAGES = {"genindex.html", "search.html"}
 NO_SITE = "<no _build/html>"
@@ -43,6 +52,65 @@ _NO_SITE_MESSAGE = (
     f"{SITE.relative_to(ROOT)}/index.html does not exist: build the book first with `make book` "
     "(`make site-test` builds it, then runs this test)"
 )
+
+
+def _check_site():
+    spec = importlib.util.spec_from_file_location("check_site", ROOT / "book" / "_ext" / "check_site.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+#: Per figure: subplots narrower or shorter than the minimum, "new text" placeholders, titles that
+#: overlap each other or leave the figure (bounding boxes of the drawn SVG text).
+_FIGURE_LAYOUT_JS = """(minPx) => [...document.querySelectorAll('.plotly-graph-div')].map(gd => {
+  const fl = gd._fullLayout || {};
+  const title = (fl.title && fl.title.text) || gd.id;
+  const small = [];
+  for (const [k, ax] of Object.entries(fl)) {
+    if (!/^[xy]axis\\d*$/.test(k) || !ax || ax.visible === false || ax.overlaying) continue;
+    if (typeof ax._length === 'number' && ax._length < minPx)
+      small.push(`${k} ${Math.round(ax._length)} px`);
+  }
+  const texts = [...gd.querySelectorAll('text')].map(t => t.textContent.trim());
+  const placeholders = texts.filter(t => t === 'new text').length;
+  const box = gd.getBoundingClientRect();
+  const titles = [...gd.querySelectorAll('.g-gtitle text, .g-xtitle text, .g-x2title text,'
+    + ' .g-x3title text, .g-ytitle text, .g-y2title text, .g-y3title text')]
+    .filter(t => t.textContent.trim())
+    .map(t => ({text: t.textContent.trim().slice(0, 40), r: t.getBoundingClientRect()}));
+  const overlaps = [], outside = [];
+  for (const t of titles) {
+    if (t.r.left < box.left - 1 || t.r.right > box.right + 1 || t.r.top < box.top - 1)
+      outside.push(t.text);
+  }
+  for (let i = 0; i < titles.length; i++) for (let j = i + 1; j < titles.length; j++) {
+    const a = titles[i].r, b = titles[j].r;
+    const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
+    const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
+    if (w > 2 && h > 2) overlaps.push(`${titles[i].text} / ${titles[j].text}`);
+  }
+  return {title: String(title).slice(0, 60), small, placeholders, overlaps, outside};
+})"""
+
+#: Tables wider than the article column and not inside a box that scrolls sideways.
+_WIDE_TABLES_JS = """() => {
+  const article = document.querySelector('article.bd-article') || document.querySelector('main');
+  if (!article) return [];
+  const limit = article.getBoundingClientRect().width;
+  const scrolls = el => {
+    for (let p = el.parentElement; p && p !== article.parentElement; p = p.parentElement) {
+      const o = getComputedStyle(p).overflowX;
+      if ((o === 'auto' || o === 'scroll') && p.getBoundingClientRect().width <= limit + 1)
+        return true;
+    }
+    return false;
+  };
+  return [...article.querySelectorAll('table')]
+    .filter(t => t.getBoundingClientRect().width > limit + 1 && !scrolls(t))
+    .map(t => `${Math.round(t.getBoundingClientRect().width)} px > ${Math.round(limit)} px: `
+      + (t.querySelector('tr') || t).textContent.trim().replace(/\\s+/g, ' ').slice(0, 60));
+}"""
 
 
 def _pages() -> list[str]:
@@ -144,6 +212,9 @@ def test_page_loads_offline_and_draws(page_path, request):
             "() => [...document.querySelectorAll('.math')]"
             ".filter(m => !m.querySelector('mjx-container')).map(m => m.textContent.slice(0, 60))"
         )
+        figures = page.evaluate(_FIGURE_LAYOUT_JS, MIN_PLOT_PX)
+        wide_tables = page.evaluate(_WIDE_TABLES_JS)
+        html = page.content()
         SCREENSHOTS.mkdir(parents=True, exist_ok=True)
         shot = SCREENSHOTS / (page_path.removesuffix(".html").replace("/", "__") + ".png")
         page.screenshot(path=str(shot), full_page=True)
@@ -154,6 +225,15 @@ def test_page_loads_offline_and_draws(page_path, request):
     problems += [f"request off 127.0.0.1 (not in REQUEST_HOST_ALLOWLIST): {u}" for u in offsite]
     problems += [f"plotly figure without .main-svg: #{i}" for i in undrawn]
     problems += [f"math not typeset by MathJax: {t!r}" for t in untypeset]
+    for f in figures:
+        problems += [f"figure {f['title']!r}: plotting area under {MIN_PLOT_PX} px: {s}"
+                     for s in f["small"]]
+        if f["placeholders"]:
+            problems.append(f"figure {f['title']!r}: {f['placeholders']} 'new text' placeholder(s)")
+        problems += [f"figure {f['title']!r}: titles overlap: {o}" for o in f["overlaps"]]
+        problems += [f"figure {f['title']!r}: title outside the figure: {o!r}" for o in f["outside"]]
+    problems += [f"table wider than the column, not scrollable: {t}" for t in wide_tables]
+    problems += _check_site().text_problems(page_path, html)
     assert not problems, f"{page_path} (screenshot {shot.relative_to(ROOT)}):\n" + "\n".join(
         problems
     )

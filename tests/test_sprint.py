@@ -11,6 +11,7 @@ import time
 import numpy as np
 import pytest
 
+from _athlete import athlete_yaml
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
 from rcmodel.inputs import reference
@@ -321,7 +322,7 @@ def test_other_torque_models_race_the_same_way(paper, tmp_path):
                     rows.append(f"{joint},{direction},{ang},{vel},{max(0, 60 - 0.06 * vel)}")
     (tmp_path / "torque.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
     (tmp_path / "me.yaml").write_text(
-        "name: Table athlete\nathlete: {strength_table: torque.csv}\n", encoding="utf-8")
+        athlete_yaml("Table athlete", "strength_table: torque.csv"), encoding="utf-8")
     from rcmodel.inputs.config import Setup
 
     table = Setup.from_yaml(tmp_path / "me.yaml")
@@ -345,12 +346,24 @@ def test_speed_curve_figure(paper, distance):
 
     setup, params = paper
     r = sprint.simulate(setup, params, 0.1, 0.05, distance_m=distance)
-    fig = speed_curve(r, reference.race_data(), wheelie.check_race(setup, r))
+    w = wheelie.check_race(setup, r)
+    fig = speed_curve(r, reference.race_data(), w)
     layout = fig.layout
-    assert layout.xaxis.title.text == "time [s]" and layout.xaxis2.title.text == "distance [m]"
+    # speed on the first row (time, distance), each push's acceleration on its own row below
+    assert layout.xaxis3.title.text == "time [s]" and layout.xaxis4.title.text == "distance [m]"
     assert layout.yaxis.title.text == "speed [m/s]"
+    assert layout.yaxis3.title.text == "acceleration [m/s²]"
     names = " ".join(t.name or "" for t in fig.data)
     assert "model" in names and "wheelie threshold" in names
+    assert f"g·d/h = {w.a_critical_m_s2:.1f} m/s²" in names
+    # the race data: one legend entry for all of it, each mark's source in its name and hover
+    legend = [t.name for t in fig.data if t.showlegend is not False]
+    assert len(legend) <= 8 and sum("published race data" in n for n in legend) == 1
     if distance == 100.0:
-        assert "Sauret 2021" in names and "v_max 8.86" in names
-    assert any("front wheel" in (a.text or "") for a in layout.annotations)
+        assert "Sauret 2021" in names
+        assert any("8.86 m/s" in (t.hovertemplate or "") for t in fig.data)
+    # no annotation over the plot, no line across it, the pelvis in whole millimetres
+    assert {a.text for a in layout.annotations} == {
+        "Speed against time", "Speed against distance", "Mean acceleration of each push"}
+    assert not layout.shapes
+    assert "pelvis (100, 50) mm" in names

@@ -13,7 +13,17 @@ Checks:
   that myst-nb skipped would otherwise vanish silently;
 * every HTML page is at most 1.5 MB;
 * no ``<script src="...">`` points off-site, except the hosts in ``SCRIPT_HOST_ALLOWLIST``;
-* ``_static/plotly.min.js`` and the offline MathJax entry point exist.
+* ``_static/plotly.min.js`` and the offline MathJax entry point exist;
+* the rendered prose (code blocks left out) holds no raw MyST role (``{glue:text}`name```, a
+  ``{doc}`` that was not parsed: a role inside a code span is printed as typed), no template
+  leftover (:data:`TEMPLATE_WORDS`), no Plotly placeholder (``new text``) and no command option
+  whose ``--`` became a dash (``–grid``);
+* every Plotly figure a page draws (its inline ``Plotly.newPlot`` call) has no annotation without
+  text (plotly.js draws those as "new text"), and a legend
+  of at most :data:`MAX_LEGEND_ENTRIES` entries (a legend group that shows one entry counts once).
+
+What needs a browser's layout (a plotting area squeezed by its labels, a table wider than the
+content column) is checked by ``tests/test_site.py``.
 """
 
 from __future__ import annotations
@@ -21,6 +31,7 @@ from __future__ import annotations
 import json
 import re
 import sys
+from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -30,7 +41,133 @@ MAX_PAGE_BYTES = 1_500_000
 SCRIPT_HOST_ALLOWLIST: frozenset[str] = frozenset()
 REQUIRED_STATIC = ("plotly.min.js", "mathjax/tex-mml-chtml.js")
 
+#: Legend entries a reader can take in; more must be grouped (``legendgroup``, one entry each).
+MAX_LEGEND_ENTRIES = 8
+#: A MyST role printed as typed (it sat inside a code span, or its name is misspelt).
+_RAW_ROLE = re.compile(r"\{(?:glue(?::\w+)?|doc|ref|numref|download|eq|cite(?::\w+)?|term|math|"
+                       r"sub|abbr)\}")
+#: Words a page shows only when a template or a glued phrase was left unfilled.
+TEMPLATE_WORDS = ("TODO", "FIXME", "TBD", "{{", "}}", "is shown in the table", "new text",
+                  "lorem ipsum")
+_TEMPLATE_WORD = re.compile("|".join(rf"(?<![\w{{}}]){re.escape(w)}(?![\w{{}}])"
+                                     for w in TEMPLATE_WORDS) + r"|\bnan\b")
+#: An en- or em-dash glued to the word after it (" –grid"): a command option whose ``--`` the
+#: typography turned into a dash, so the copied command fails.
+_DASHED_OPTION = re.compile(r"(?<![\w–—-])[–—][a-z][\w-]*")
 _SCRIPT_SRC = re.compile(r"<script\b[^>]*?\bsrc\s*=\s*[\"']([^\"']+)[\"']", re.IGNORECASE)
+
+
+class _ProseText(HTMLParser):
+    """The text a reader sees in a page's article, without scripts, styles and code blocks."""
+
+    SKIP = {"script", "style", "pre", "svg", "math"}
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.parts: list[str] = []
+        self._skip = 0
+        self._in_article = 0
+
+    VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
+            "track", "wbr"}
+
+    def handle_starttag(self, tag, attrs):
+        if tag in self.VOID:
+            return
+        cls = dict(attrs).get("class") or ""
+        if self._in_article:
+            self._in_article += 1
+        elif tag == "article" or "bd-article" in cls.split():
+            self._in_article = 1
+        if self._skip or tag in self.SKIP or {"highlight", "math"} & set(cls.split()):
+            self._skip += 1
+
+    def handle_endtag(self, tag):
+        if self._skip:
+            self._skip -= 1
+        if self._in_article:
+            self._in_article -= 1
+
+    def handle_startendtag(self, tag, attrs):
+        pass
+
+    def handle_data(self, data):
+        if self._in_article and not self._skip:
+            self.parts.append(data)
+
+
+def prose_text(html: str) -> str:
+    """The article's visible prose (see :class:`_ProseText`), whitespace runs as one space."""
+    parser = _ProseText()
+    parser.feed(html)
+    return " ".join(" ".join(parser.parts).split())
+
+
+def text_problems(rel: str, html: str) -> list[str]:
+    """Raw MyST roles and template leftovers in a page's prose, each with its context."""
+    text = prose_text(html)
+    out = []
+    for pattern, what in ((_RAW_ROLE, "raw MyST role"), (_TEMPLATE_WORD, "template leftover"),
+                          (_DASHED_OPTION, "a command's -- printed as a dash")):
+        for m in pattern.finditer(text):
+            context = text[max(0, m.start() - 50): m.end() + 50]
+            out.append(f"{rel}: {what} {m.group(0)!r} in the text: ...{context}...")
+    return out
+
+
+def _legend_entries(fig: dict) -> int:
+    """Entries the figure's legend lists: each trace shown in it (``showlegend`` not false, a
+    name), so a legend group counts once only when its other traces are hidden from the legend
+    (one entry that toggles them all, as plotly.js does for a ``legendgroup``)."""
+    layout = fig.get("layout") or {}
+    if layout.get("showlegend") is False:
+        return 0
+    shown = [t for t in fig.get("data") or [] if t.get("showlegend", True) is not False
+             and t.get("name") not in (None, "")
+             and not (t.get("type") in ("heatmap", "contour", "surface", "histogram2d")
+                      and t.get("showlegend") is None)]
+    if len(shown) < 2 and layout.get("showlegend") is not True:
+        return 0  # plotly.js shows no legend for a single trace
+    return len(shown)
+
+
+def figure_problems(where: str, fig: dict) -> list[str]:
+    """Annotations without text (drawn as "new text") and over-long legends of one figure."""
+    layout = fig.get("layout") or {}
+    title = ((layout.get("title") or {}).get("text") or "")[:50]
+    name = f"{where}, figure {title!r}" if title else f"{where}, a figure"
+    out = []
+    blank = [a for a in layout.get("annotations") or [] if not str(a.get("text") or "").strip()]
+    if blank:
+        out.append(f"{name}: {len(blank)} annotation(s) without text (plotly.js draws 'new text';"
+                   " give `text=`, or use add_vline/add_hline without annotation arguments)")
+    n = _legend_entries(fig)
+    if n > MAX_LEGEND_ENTRIES:
+        out.append(f"{name}: {n} legend entries (at most {MAX_LEGEND_ENTRIES}: group related "
+                   "traces under one entry: one legendgroup, showlegend only on its first trace)")
+    return out
+
+
+_NEW_PLOT = re.compile(r"Plotly\.newPlot\(\s*")
+_COMMA = re.compile(r"\s*,\s*")
+
+
+def page_figures(html: str):
+    """The figures a page draws: the data and layout of each inline ``Plotly.newPlot(id, data,
+    layout, config)`` call (what plotly's ``to_html`` writes, as JSON)."""
+    decoder = json.JSONDecoder()
+    for m in _NEW_PLOT.finditer(html):
+        pos, args = m.end(), []
+        try:
+            for i in range(3):
+                value, pos = decoder.raw_decode(html, pos)
+                args.append(value)
+                if i < 2:
+                    pos = _COMMA.match(html, pos).end()
+        except (ValueError, AttributeError):
+            continue
+        if isinstance(args[1], list) and isinstance(args[2], dict):
+            yield {"data": args[1], "layout": args[2]}
 
 
 def _has_plotly_output(notebook: Path) -> bool:
@@ -82,6 +219,9 @@ def check(html_dir: Path) -> list[str]:
             url = urlparse(src if not src.startswith("//") else "https:" + src)
             if url.scheme in ("http", "https") and url.hostname not in SCRIPT_HOST_ALLOWLIST:
                 problems.append(f"{rel}: off-site <script src=\"{src}\">")
+        problems += text_problems(rel, text)
+        for fig in page_figures(text):
+            problems += figure_problems(rel, fig)
 
     for name, notebooks in sorted(_executed_notebooks(html_dir).items()):
         notebook = next((nb for nb in notebooks if _has_plotly_output(nb)), None)

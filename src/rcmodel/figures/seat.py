@@ -40,20 +40,33 @@ def seat_optima(free, wheel_top, scans, *, title=None) -> go.Figure:
     marks = (("paper", "paper_shoulder_mm", "square-open"),
              ("push", "push_shoulder_mm", "circle"),
              ("cycle + wheel_top", "push_shoulder_mm", "diamond"))
+    # the legend: one entry per athlete (its colour; a click hides all its marks), then one grey
+    # key entry per mark (which model, which constraint), not athletes x marks entries
     for i, (f, w) in enumerate(zip(free, wheel_top, strict=True)):
         c = _colour(i)
+        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", legendgroup=f["athlete"],
+                                 name=f["athlete"], marker={"symbol": "circle", "size": 11, "color": c}))
         for (label, key, symbol), row in zip(marks, (f, f, w), strict=True):
             x, y = row[key]
             fig.add_trace(go.Scatter(x=[x], y=[y], mode="markers", legendgroup=f["athlete"],
-                                     name=f"{f['athlete']}: {label}",
+                                     name=f"{f['athlete']}: {label}", showlegend=False,
+                                     hovertemplate=f"{f['athlete']}: {label}<br>"
+                                                   "(%{x:.0f}, %{y:.0f}) mm<extra></extra>",
                                      marker={"symbol": symbol, "size": 11, "color": c,
                                              "line": {"width": 1.5, "color": c}}))
         s = scans[scans["athlete"] == f["athlete"]]
         if len(s):
             fig.add_trace(go.Scatter(x=s["x_mm"], y=s["y_mm"], mode="lines+markers",
-                                     line={"color": c, "dash": "dot", "width": 1},
+                                     line={"color": c, "dash": "dot", "width": 1}, showlegend=False,
                                      marker={"size": 4, "color": c}, legendgroup=f["athlete"],
                                      name=f"{f['athlete']}: scan beyond the edge"))
+    for label, _, symbol in marks:
+        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name=label, legendgroup="key",
+                                 marker={"symbol": symbol, "size": 11, "color": "grey",
+                                         "line": {"width": 1.5, "color": "grey"}}))
+    fig.add_trace(go.Scatter(x=[None], y=[None], mode="lines+markers", name="scan beyond the edge",
+                             legendgroup="key", line={"color": "grey", "dash": "dot", "width": 1},
+                             marker={"size": 4, "color": "grey"}))
     fig.update_layout(template="plotly_white", height=520,
                       title=title or "Best shoulder position: both models, with and without "
                                      "the wheel-top constraint",
@@ -109,15 +122,16 @@ def recovery_sensitivity(table, band_hz, *, default_s=None, measured_s=None,
                       row=row, col=col)
         for x, label, dash in ((default_s, "default", "dash"), (measured_s, "measured", "dot")):
             if x is not None:
-                fig.add_vline(x=x, line={"color": "grey", "dash": dash}, row=row, col=col,
-                              annotation_text=label if k == 0 else None,
-                              annotation_position="top right")
+                # the label once, on the first panel: an annotation argument with no text would
+                # make plotly.js draw its placeholder "new text" on the other panels
+                note = {"annotation_text": label, "annotation_position": "top right"} if k == 0 else {}
+                fig.add_vline(x=x, line={"color": "grey", "dash": dash}, row=row, col=col, **note)
     lo, hi = band_hz
     fig.add_hrect(y0=lo, y1=hi, fillcolor=BAND_COLOUR, line_width=0, row=1, col=1,
                   annotation_text="measured", annotation_position="top left")
-    fig.update_xaxes(title_text="minimum recovery time recovery_min_s [s]", row=2)
+    fig.update_xaxes(title_text="minimum recovery time [s]", row=2)
     fig.update_layout(template="plotly_white", height=620,
-                      title=title or "The minimum recovery time decides the push frequency "
-                                     "(shoulder of the paper's dataset)",
+                      title=title or ("The minimum recovery time sets the push frequency"
+                                      "<br><sub>shoulder of the paper's dataset</sub>"),
                       legend={"orientation": "h", "y": -0.15}, margin={"t": 80})
     return fig

@@ -54,8 +54,13 @@ def literature_text(table, name="literature") -> dict[str, str]:
            "lit_t_opt": f2(row["sprint_opt_t_100m_s"]),
            "lit_sprint_x": f0(row["sprint_opt_x_mm"]), "lit_sprint_y": f0(row["sprint_opt_y_mm"]),
            "lit_contact": f"{row['contact_start_deg']:.0f}–{row['contact_end_deg']:.0f}"}
-    out["cal_status"] = ("is shown in the table" if "calibrated" in table
-                         else "has not been written yet (run `rcmodel calibrate`)")
+    if "calibrated" in table:
+        cal = table.set_index("key")["calibrated"]
+        out["cal_status"] = (f"(its column in the table) holds {f2(cal['long_v_max_at_paper_optimum_m_s'])}"
+                             f" m/s at the paper's optimal shoulder and runs the 100 m from its best "
+                             f"pelvis in {f2(cal['sprint_opt_t_100m_s'])} s")
+    else:
+        out["cal_status"] = "has not been written yet (run rcmodel calibrate)"
     return out
 
 
