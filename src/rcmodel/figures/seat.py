@@ -135,3 +135,28 @@ def recovery_sensitivity(table, band_hz, *, default_s=None, measured_s=None,
                                       "<br><sub>shoulder of the paper's dataset</sub>"),
                       legend={"orientation": "h", "y": -0.15}, margin={"t": 80})
     return fig
+
+
+def posture_seat_map(ans: dict, *, title=None) -> go.Figure:
+    """The posture seat search's map (hip X, Y from the rear axle; per hip the best over the trunk),
+    the 1 % and 0.5 % regions as contours and the best seat, from
+    :func:`rcmodel.studies.seat_answer.answer` with ``with_map=True``."""
+    m = ans["map"]
+    key = "v_mean_m_s" if "v_mean_m_s" in ans else "t_100m_s"
+    best = ans[key]
+    fig = go.Figure(go.Heatmap(x=m["x_mm"], y=m["y_mm"], z=m["value"], colorscale="Viridis",
+                               reversescale=key == "t_100m_s", colorbar={"title": key}))
+    for level, dash in ((0.01, "solid"), (0.005, "dot")):
+        limit = best * (1 - level) if key == "v_mean_m_s" else best * (1 + level)
+        fig.add_trace(go.Contour(x=m["x_mm"], y=m["y_mm"], z=m["value"], showscale=False,
+                                 contours={"start": limit, "end": limit, "size": 1,
+                                           "coloring": "none"},
+                                 line={"color": "white", "dash": dash, "width": 2},
+                                 name=f"within {level:.1%}", showlegend=True))
+    fig.add_trace(go.Scatter(x=[ans["seat_mm"][0]], y=[ans["seat_mm"][1]], mode="markers",
+                             marker={"symbol": "x", "size": 12, "color": "red"},
+                             name=f"best: {', '.join(ans['active_constraints'])}"))
+    fig.update_layout(title=title or f"{ans['athlete']}: {ans['event']}, {ans['model']} model",
+                      xaxis_title="hip X from the rear axle [mm] (forward)",
+                      yaxis_title="hip Y from the rear axle [mm] (up)")
+    return fig

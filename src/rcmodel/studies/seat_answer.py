@@ -75,8 +75,10 @@ def objective(setup, params, event: str, model: str):
     return f
 
 
-def answer(setup, params, event: str = "long", model: str = "paper", *, quick: bool = False) -> dict:
-    """The seat for one athlete, event and model family, JSON-ready (the ``rcmodel seat`` contract)."""
+def answer(setup, params, event: str = "long", model: str = "paper", *, quick: bool = False,
+           with_map: bool = False) -> dict:
+    """The seat for one athlete, event and model family, JSON-ready (the ``rcmodel seat`` contract);
+    ``with_map`` adds the search's map (per hip, the best over the trunk) for the figures."""
     if event not in EVENTS:
         raise InputError(f"--event {event!r}: allowed {', '.join(EVENTS)}")
     if model not in MODELS:
@@ -111,7 +113,53 @@ def answer(setup, params, event: str = "long", model: str = "paper", *, quick: b
         "drag_area_m2": round(float(cda), 4), "drag_posture": params.drag_posture,
         "region_mm": opt.bounds, "estimated_fields": list(body.estimated),
         "grid_steps_mm": list(steps), "evaluations": opt.evaluations, "run_s": round(run_s, 2),
+        **({"map": {"x_mm": opt.map_x_mm.tolist(), "y_mm": opt.map_y_mm.tolist(),
+                    "value": np.where(np.isfinite(opt.map_values), opt.map_values, np.nan).tolist(),
+                    "trunk_deg": opt.map_trunk_deg.tolist()}} if with_map else {}),
     }
+
+
+#: Measured trunk angles to compare with (posture-recovery.md sec. 1): Vanlandewijck et al. 2011,
+#: 20-s ergometer sprints, seated with the thighs horizontal, 48.2 deg (42.1-56.4) to the horizontal
+#: (certainty A); Ridgway et al. 1988, 800 m racing, trunk motion 7.8 deg during the push (A).
+MEASURED_TRUNK_DEG = {"mean": 48.2, "range": (42.1, 56.4)}
+MEASURED_TRUNK_MOTION_DEG = 7.8
+
+
+def checks(out: dict) -> dict:
+    """What can be checked of one answer: its trunk angle against the measured sprint trunk, and
+    how much of the trunk range inside the 1 % region a 7.8 deg trunk motion would use."""
+    lo, hi = MEASURED_TRUNK_DEG["range"]
+    t = out["trunk_deg"]
+    return {"trunk_deg": t, "measured_trunk_deg": MEASURED_TRUNK_DEG["mean"],
+            "inside_measured_range": bool(lo <= t <= hi),
+            "trunk_minus_measured_deg": round(t - MEASURED_TRUNK_DEG["mean"], 1),
+            "note": "ergometer, thighs horizontal: a seated posture, not a kneeling racer's"}
+
+
+def squad(paths, params, *, quick: bool = True, events=EVENTS, models=MODELS) -> list[dict]:
+    """One row per athlete file, event and family: the answer's headline numbers and its checks."""
+    from rcmodel.inputs import config
+
+    rows = []
+    for path in paths:
+        setup, p = config.load(path, params)
+        for event in events:
+            for model in models:
+                out = answer(setup, p, event, model, quick=quick)
+                key = "v_mean_m_s" if event == "long" else "t_100m_s"
+                rows.append({"athlete": out["athlete"], "event": event, "model": model,
+                             "posture": out["posture"], "hip_x_mm": out["seat_mm"][0],
+                             "hip_y_mm": out["seat_mm"][1], "trunk_deg": out["trunk_deg"],
+                             "shoulder_x_mm": out["shoulder_mm"][0],
+                             "shoulder_y_mm": out["shoulder_mm"][1], "value": out[key],
+                             "unit": key, "active_constraints": ", ".join(out["active_constraints"]),
+                             "x_1pct_mm": out["within_1pct_mm"]["x"],
+                             "y_1pct_mm": out["within_1pct_mm"]["y"],
+                             "seat_surface_mm": out["seat_surface_above_ground_mm"],
+                             "trunk_vs_48deg": checks(out)["trunk_minus_measured_deg"],
+                             "run_s": out["run_s"]})
+    return rows
 
 
 def _rounded(region: dict) -> dict:
