@@ -72,23 +72,19 @@ def _check(out, setup):
     assert out["shoulder_mm"] == pytest.approx([1000 * sx, 1000 * sy], abs=0.2)
 
 
+FAMILIES = [pytest.param("paper", id="paper"), pytest.param("push", id="push", marks=pytest.mark.slow)]
+
+
+@pytest.mark.parametrize("model", FAMILIES)
 @pytest.mark.parametrize("event", seat_answer.EVENTS)
 @pytest.mark.parametrize("path", ATHLETES, ids=lambda p: p.stem)
-def test_every_athlete_paper_family(path, event):
+def test_every_athlete_inside_the_rules_and_held(path, event, model):
+    """Done-when of issue 24: inside the rule bounds, held by named physical constraints, not box."""
     setup, params = config.load(path, "literature")
-    out = seat_answer.answer(setup, params, event, "paper", quick=True)
+    out = seat_answer.answer(setup, params, event, model, quick=True)
     _check(out, setup)
     key = "v_mean_m_s" if event == "long" else "t_100m_s"
     assert np.isfinite(out[key]) and out[key] > 0
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("event", seat_answer.EVENTS)
-@pytest.mark.parametrize("path", ATHLETES, ids=lambda p: p.stem)
-def test_every_athlete_push_family(path, event):
-    setup, params = config.load(path, "literature")
-    out = seat_answer.answer(setup, params, event, "push", quick=True)
-    _check(out, setup)
 
 
 def test_different_builds_get_different_seats():
