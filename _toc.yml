@@ -17,5 +17,6 @@ chapters:
     sections:
       - glob: book/athletes/*
   - file: book/interactive
+  - file: book/nomenclature
   - file: book/limitations
   - file: book/references

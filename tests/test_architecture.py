@@ -22,7 +22,8 @@ MAX_LINES = 600
 
 #: Layer of each top-level part of the package; a module may import its own layer and the layers
 #: below it. The shared modules (rank 0) may be imported from anywhere and import no other layer.
-LAYERS = {"errors": 0, "io": 0, "paper": 0, "chunks": 0, "inputs": 1, "model": 2, "studies": 3,
+LAYERS = {"errors": 0, "io": 0, "paper": 0, "chunks": 0, "nomenclature": 0,
+          "inputs": 1, "model": 2, "studies": 3,
           "figures": 4, "report": 4, "apps": 5}
 #: The interactive page belongs to the widgets (apps): it may hold the callbacks the app needs.
 PAGES_WITH_CODE = {"interactive.ipynb"}
@@ -87,6 +88,55 @@ def test_imports_run_downward(module):
     upward = sorted(m for m in GRAPH[module] if (_layer(m) or 0) > rank
                     or (rank == 0 and (_layer(m) or 0) > 0))
     assert not upward, f"{module} (layer {rank}) imports {upward} from a higher layer"
+
+
+#: The model's families (ARCHITECTURE.md): ``body`` (shared physics) and the shared modules
+#: ``search`` and ``race`` may be imported by every family; a family never imports another.
+FAMILIES = ("paper", "push")
+MODEL_SHARED = {"rcmodel.model.search", "rcmodel.model.race", "rcmodel.model.seat"}
+
+
+def _family(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[2] if len(parts) > 2 and parts[1] == "model" else None
+
+
+def test_model_is_split_by_family():
+    """Guards the tree: every model module lives in body/, a family's folder or the shared set."""
+    loose = sorted(m for m in MODULES if _family(m) is not None and m.count(".") == 2
+                   and m not in MODEL_SHARED and MODULES[m].name != "__init__.py")
+    assert not loose, f"model modules outside body/, {'/, '.join(FAMILIES)}/: {loose}"
+    assert {_family(m) for m in MODULES if _family(m)} >= {"body", *FAMILIES}
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if _family(m) is not None))
+def test_families_do_not_import_each_other(module):
+    """Guards the family boundaries: paper <-/-> push; body and the shared modules import no family."""
+    mine = _family(module)
+    bad = sorted(n for n in GRAPH[module] if _family(n) in FAMILIES and _family(n) != mine)
+    assert not bad, f"{module} imports {bad} from another model family"
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_no_private_name_crosses_a_module(module):
+    """Guards 'no private names across modules': no ``from X import _y`` nor ``x._y`` of an
+    rcmodel module imported here."""
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    aliases, bad = {}, []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("rcmodel"):
+            bad += [f"from {node.module} import {a.name}" for a in node.names
+                    if a.name.startswith("_") and a.name != "__version__"]
+            aliases.update({a.asname or a.name: f"{node.module}.{a.name}" for a in node.names})
+        elif isinstance(node, ast.Import):
+            aliases.update({a.asname or a.name: a.name for a in node.names
+                            if a.name.startswith("rcmodel")})
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and node.attr.startswith("_")
+                and not node.attr.startswith("__") and isinstance(node.value, ast.Name)
+                and aliases.get(node.value.id, "") in MODULES):
+            bad.append(f"{node.value.id}.{node.attr} (line {node.lineno})")
+    assert not bad, f"{module} reaches private names of other modules: {bad}"
 
 
 def test_no_import_cycle():

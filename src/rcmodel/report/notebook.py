@@ -11,11 +11,13 @@ notebook with typed parameters (``papermill --help-notebook`` lists them):
   computes them.
 
 The notebook shows the result with :func:`show` and hands it back with :func:`emit_result`, as an
-output of MIME type :data:`RESULT_MIME`; :func:`result_from_notebook` takes it out again. Its first
-cell after the parameters calls :func:`embed_plotlyjs`, so that the executed notebook and its HTML
-export (nbconvert, nbviewer) draw their figures with no network (the book drops that cell and loads
-plotly.js once per site). :func:`postprocess` gives the executed notebook its title and makes it
-byte-identical from one run to the next (:func:`normalise`).
+output of MIME type :data:`RESULT_MIME`; :func:`result_from_notebook` takes it out again. The
+notebook carries no copy of plotly.js (4.7 MB, once per report, was most of its weight): its
+figures are Plotly JSON (JupyterLab, VS Code and Voila draw them) and a ``<div>`` with its
+``Plotly.newPlot`` call, which the book page draws with the plotly.js that the site loads once,
+and the HTML export (:mod:`rcmodel.report.export`) with the copy it inlines once.
+:func:`postprocess` gives the executed notebook its title and makes it byte-identical from one
+run to the next (:func:`normalise`).
 """
 
 from __future__ import annotations
@@ -59,15 +61,13 @@ def setup_report() -> None:
     """The book's renderer (:func:`rcmodel.figures.setup_notebook`), fed figures whose numbers are
     rounded to :data:`FIGURE_DIGITS` significant digits, so that reruns give the same bytes."""
     import copy
-    import itertools
 
     import plotly.io as pio
     from plotly.io.base_renderers import MimetypeRenderer, PlotlyRenderer
 
-    from rcmodel.figures import _renderer
-    from rcmodel.figures._renderer import LeanHtmlRenderer, setup_notebook
+    from rcmodel.figures.renderer import LeanHtmlRenderer, reset_figure_ids, setup_notebook
 
-    _renderer._counter = itertools.count(1)  # figure ids from 1 in every report, also in a reused kernel
+    reset_figure_ids()  # figure ids from 1 in every report, also in a reused kernel
 
     class RoundedRenderer(MimetypeRenderer):
         def __init__(self):
@@ -95,20 +95,6 @@ def show(result: dict, section: str) -> None:
 
     md = report_markdown(result, section)
     display({"text/markdown": md, "text/html": markdown_html(md), "text/plain": md}, raw=True)
-
-
-def embed_plotlyjs() -> None:
-    """Display plotly.js (from the installed plotly, no network) once, as a ``<script>`` output.
-
-    The figures' HTML outputs call ``Plotly.newPlot``; in an HTML export this script, placed before
-    the first figure, defines ``Plotly``. The template tags the cell ``remove-cell``: the book loads
-    plotly.js once per site instead.
-    """
-    from IPython.display import display
-    from plotly.offline import get_plotlyjs
-
-    display({"text/html": f'<script type="text/javascript">{get_plotlyjs()}</script>',
-             "text/plain": "plotly.js (for the HTML export)"}, raw=True)
 
 
 def emit_result(result: dict) -> None:

@@ -18,13 +18,13 @@ from rcmodel.errors import InputError
 from rcmodel.model.push.stroke import (
     H_RAD,
     PushTerms,
-    _segment,
     choose_contact,
     coast,
     coast_time,
     force,
     push,
     recovery_time_s,
+    segment,
     simpson,
     terms,
 )
@@ -153,7 +153,7 @@ def solve_terms(t: PushTerms, *, catch_i=None, release_i=None, hold_speed=False,
         theta = n * H_RAD
         if hold_speed:
             vs = v_s[ok]
-            sub = _segment(t, ok, ci, n)
+            sub = segment(t, ok, ci, n)
             hand = force(sub, vs[:, None])
             v_tr = np.repeat(vs[:, None], sub.a.shape[1], 1)
             t_push = c.wheel_radius_m * theta / vs

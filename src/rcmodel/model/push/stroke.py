@@ -58,6 +58,7 @@ import numpy as np
 
 from rcmodel.model.body import handforce, kinematics, strength
 from rcmodel.model.body.resistance import cycle_distance_m, energy_needed_coefficients
+from rcmodel.model.push import recovery
 from rcmodel.model.push.coasting import coast, coast_time  # noqa: F401 (part of this API)
 
 H_RAD = np.deg2rad(1.0)                                    #: node spacing of the push grid
@@ -86,6 +87,8 @@ class Constants:
     recovery_min_s: float
     recovery_rule: str
     contact_rule: str
+    #: The arm of the ``dynamics`` recovery (:class:`rcmodel.model.push.recovery.Arm`).
+    arm: object = None
 
 
 def effective_mass_kg(setup, params) -> float:
@@ -101,7 +104,10 @@ def resistance_coefficients(setup) -> tuple[float, float]:
     return e0 / d, e2 / d
 
 
-def constants(setup, params) -> Constants:
+def constants(setup, params, model=None) -> Constants:
+    """The constants of an athlete file and parameter set (``model``: the arm's torque model,
+    default :func:`arm_torque_model`)."""
+    model = arm_torque_model(setup, params) if model is None else model
     return Constants(
         rim_radius_m=setup.chair.rim_radius_m, wheel_radius_m=setup.chair.wheel_radius_m,
         mass_kg=effective_mass_kg(setup, params), f0_N=resistance_coefficients(setup)[0],
@@ -113,7 +119,7 @@ def constants(setup, params) -> Constants:
                               np.deg2rad(params.recovery_elbow_speed_deg_s)),
         recovery_profile_factor=params.recovery_profile_factor,
         recovery_min_s=params.recovery_min_s, recovery_rule=params.recovery_rule,
-        contact_rule=params.contact_rule)
+        contact_rule=params.contact_rule, arm=recovery.arm_for(setup, params, model))
 
 
 @dataclass(frozen=True)
@@ -135,6 +141,8 @@ class PushTerms:
     iso: np.ndarray
     model: strength.TorqueModel
     c: Constants
+    #: Torso angle of each position [rad] (P,) (the recovery's gravity).
+    beta_rad: np.ndarray = None
 
     def rows(self, pos) -> PushTerms:
         """The positions ``pos`` (flat indices) only."""
@@ -142,6 +150,7 @@ class PushTerms:
         _drive_terms(self)   # computed once for all rows, then sliced (the sprint asks often)
         return _derive(self, dataclasses.replace(
             self, shape=(len(pos),), n_nodes=self.n_nodes[pos], alpha_deg=self.alpha_deg[pos],
+            beta_rad=self.beta_rad[pos],
             a=self.a[pos], b=self.b[pos], q=self.q[pos], iso=self.iso[pos]), (pos,))
 
 
@@ -187,7 +196,7 @@ def terms(setup, params, shoulder_x_m, shoulder_y_m, *, beta_rad=None,
                     for j in (0, 1)], -2)
     return PushTerms(shape=shape, n_nodes=length.astype(int), alpha_deg=0.5 * idx,
         a=geo.a[rows, idx], b=geo.b[rows, idx], q=q, iso=iso,
-        model=model, c=constants(setup, params))
+        model=model, c=constants(setup, params, model), beta_rad=beta)
 
 
 def _drive_terms(t: PushTerms) -> handforce.DriveTerms:
@@ -242,14 +251,47 @@ def drive(t: PushTerms, v_m_s):
 # recovery: the chair coasts (closed form, :mod:`rcmodel.model.push.coasting`)
 # ------------------------------------------------------------------------------------------
 
-def recovery_time_s(q_release_rad, q_catch_rad, c: Constants):
-    """T_rec = max(T_min, k max_j |q_j(catch) - q_j(release)| / omega_j) [s] (module docstring).
+def recovery_time_s(q_release_rad, q_catch_rad, c: Constants, *, w_release_rad_s=None,
+                    w_catch_rad_s=None, beta_rad=None):
+    """The recovery's duration [s] by ``c.recovery_rule`` (module docstring), never below the
+    user's floor ``recovery_min_s`` (0 by default).
 
-    ``q_*`` have shape ``S + (2,)`` (shoulder, elbow).
+    ``dynamics``: the arm's minimum-time return from the release state (q_r, w_r) to the catch
+    state (q_c, w_c) (:func:`rcmodel.model.push.recovery.approx_time`; torso ``beta_rad``);
+    ``joints``: k max_j |q_j(catch) - q_j(release)| / omega_j. ``q_*``, ``w_*``: ``S + (2,)``
+    (shoulder, elbow).
     """
+    if c.recovery_rule == "dynamics":
+        t = recovery.approx_time(c.arm, beta_rad, q_release_rad, w_release_rad_s, q_catch_rad,
+                                 w_catch_rad_s)
+        return np.maximum(c.recovery_min_s, t)
     dq = np.abs(np.asarray(q_catch_rad) - np.asarray(q_release_rad))
     per_joint = c.recovery_profile_factor * dq / np.asarray(c.recovery_speed_rad_s)
     return np.maximum(c.recovery_min_s, per_joint.max(-1))
+
+
+def hand_speed_m_s(c: Constants, v_m_s):
+    """The rim's speed at the hand, u = v R_rim / R_wheel [m/s] (chair frame)."""
+    return np.asarray(v_m_s, float) * (c.rim_radius_m / c.wheel_radius_m)
+
+
+def state_recovery(t: PushTerms, pos, c_i, r_i, v_release_m_s, v_catch_m_s=None):
+    """Recovery time [s] of rows ``pos`` (flat positions of ``t``), from release node ``r_i`` at
+    chair speed ``v_release_m_s`` to catch node ``c_i`` at ``v_catch_m_s`` (default: the release
+    speed), the hand moving with the rim at both ends (catch rule ``matched``,
+    :mod:`rcmodel.model.push.recovery`). Broadcasts ``pos`` against the node arrays."""
+    c = t.c
+    pos = np.asarray(pos)
+    q_r, q_c = t.q[pos, 2 * np.asarray(r_i)], t.q[pos, 2 * np.asarray(c_i)]
+    if c.recovery_rule != "dynamics":
+        return recovery_time_s(q_r, q_c, c)
+    v_c = v_release_m_s if v_catch_m_s is None else v_catch_m_s
+    u_r = hand_speed_m_s(c, v_release_m_s)[..., None]
+    u_c = hand_speed_m_s(c, v_c)[..., None]
+    w_r = t.a[pos, 2 * np.asarray(r_i)] * u_r
+    w_c = t.a[pos, 2 * np.asarray(c_i)] * u_c
+    return recovery_time_s(q_r, q_c, c, w_release_rad_s=w_r, w_catch_rad_s=w_c,
+                           beta_rad=t.beta_rad[pos])
 
 
 # ------------------------------------------------------------------------------------------
@@ -285,7 +327,7 @@ class PushTrace:
         return self.time_s[np.arange(len(self.n_steps)), 2 * self.n_steps]
 
 
-def _segment(t: PushTerms, pos, catch_i, n_steps):
+def segment(t: PushTerms, pos, catch_i, n_steps):
     """Row terms for pushes of ``n_steps`` 1 deg steps from node ``catch_i`` of position ``pos``
     (the last one asked is kept on ``t``: the periodic solve pushes the same rows again)."""
     key = tuple((a.dtype.str, a.shape, a.tobytes())
@@ -299,6 +341,7 @@ def _segment(t: PushTerms, pos, catch_i, n_steps):
     pos = np.asarray(pos)[:, None]
     sub = _derive(t, dataclasses.replace(
         t, shape=(len(catch_i),), n_nodes=np.asarray(n_steps) + 1, alpha_deg=t.alpha_deg[pos, idx],
+        beta_rad=t.beta_rad[pos[:, 0]],
         a=t.a[pos, idx], b=t.b[pos, idx], q=t.q[pos, idx], iso=t.iso[pos, idx]), (pos, idx))
     object.__setattr__(t, "_segment", (key, sub))
     return sub
@@ -344,7 +387,7 @@ def push(t: PushTerms, pos, catch_i, n_steps, v_catch_m_s, *, v_guess=None, tol_
     v_guess : array (R, J), optional
         A starting speed trace (a previous solution).
     """
-    sub = _segment(t, pos, catch_i, n_steps)
+    sub = segment(t, pos, catch_i, n_steps)
     c = t.c
     n_steps = np.asarray(n_steps)
     nj = sub.a.shape[1]
@@ -414,9 +457,12 @@ def _node_view(t: PushTerms) -> PushTerms:
     return view
 
 
-def pair_recovery(t: PushTerms, c_i, r_i):
+def pair_recovery(t: PushTerms, c_i, r_i, v_m_s=None):
+    """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
+    ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
     rows = np.arange(t.q.shape[0])[:, None]
-    return recovery_time_s(t.q[rows, 2 * r_i], t.q[rows, 2 * c_i], t.c)
+    v = None if v_m_s is None else np.asarray(v_m_s, float)[:, None]
+    return state_recovery(t, rows, c_i, r_i, v)
 
 
 class _Balance:
@@ -436,7 +482,7 @@ class _Balance:
         first = self.c_i.min(1)              # there is at least one column
         span = self.r_i.max(1) - first
         if 2 * int(span.max(initial=0)) + 1 < 0.75 * t.a.shape[1]:
-            self.sub = _segment(t, np.arange(len(first)), first, span)
+            self.sub = segment(t, np.arange(len(first)), first, span)
             c_s, r_s = self.c_i - first[:, None], self.r_i - first[:, None]
         else:
             self.sub, c_s, r_s = t, self.c_i, self.r_i

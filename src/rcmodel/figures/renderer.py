@@ -44,6 +44,12 @@ DEFAULT_RENDERER = f"plotly_mimetype+{RENDERER_NAME}"
 _counter = itertools.count(1)
 
 
+def reset_figure_ids() -> None:
+    """Number figures from 1 again (every report, also in a reused kernel: the same bytes)."""
+    global _counter
+    _counter = itertools.count(1)
+
+
 class LeanHtmlRenderer(HtmlRenderer):
     """``text/html`` renderer: the figure div and its ``Plotly.newPlot`` call, nothing else.
 
