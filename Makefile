@@ -69,19 +69,23 @@ site-test: browser book-only
 	$(call run_pytest,-m "book or browser")
 
 # book/_ext/nbcache.py first clears the notebook cache (and the athlete reports) when src/,
-# data/ or the pinned stack changed: jupyter-cache itself hashes only the code cells.
+# data/ or the pinned stack changed: jupyter-cache itself hashes only the code cells. Then
+# book/_ext/buildstamp.py skips the sweep when its inputs (src/ with the report template, data/,
+# the pinned stack, the sweep's arguments) hash as at its last run, and the site build when those
+# and book/, _config.yml, _toc.yml do: an unchanged `make book` is a no-op.
+STAMPED = $(BIN)/python book/_ext/buildstamp.py
 book: $(STAMP)
 	@start=$$(date +%s); \
 	$(BIN)/python book/_ext/nbcache.py clear-stale && \
-	$(MAKE) --no-print-directory sweep && \
-	$(MAKE) --no-print-directory book-build && \
+	{ $(STAMPED) fresh sweep $(SWEEP_WORDS) || $(MAKE) --no-print-directory sweep; } && \
+	{ $(STAMPED) fresh site || $(MAKE) --no-print-directory book-build; } && \
 	echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/$(SITE)/index.html"
 
 # The athlete reports (git-ignored) are made only when they are missing or out of date.
 book-only: $(STAMP)
 	$(BIN)/python book/_ext/nbcache.py clear-stale
-	@test -f book/athletes/index.md || $(MAKE) --no-print-directory sweep
-	@$(MAKE) --no-print-directory book-build
+	@$(STAMPED) fresh sweep $(SWEEP_WORDS) || $(MAKE) --no-print-directory sweep
+	@$(STAMPED) fresh site || $(MAKE) --no-print-directory book-build
 
 # nbcache execute runs the notebooks missing from the cache two at a time (the build would run
 # them one by one); --all re-reads every page (cheap: unchanged notebooks come from the cache), so
@@ -92,11 +96,16 @@ book-build: $(STAMP)
 	$(BIN)/jupyter-book build . --all -W --keep-going
 	$(BIN)/python book/_ext/nbcache.py materialise
 	$(BIN)/python book/_ext/check_site.py $(SITE)
+	@$(STAMPED) write site
 
+SWEEP_GRID := data/athletes/paper.yaml --grid chair.pushrim_diameter_mm=330:410:20 \
+	--grid athlete.body_mass_kg=55,65
+SWEEP_ALL := data/athletes/*.yaml
+SWEEP_WORDS = "$(SWEEP_GRID)" "$(SWEEP_ALL)"
 sweep: $(STAMP)
-	$(BIN)/rcmodel sweep data/athletes/paper.yaml --out book/athletes --jobs 2 \
-	  --grid chair.pushrim_diameter_mm=330:410:20 --grid athlete.body_mass_kg=55,65
-	$(BIN)/rcmodel sweep data/athletes/*.yaml --out book/athletes --jobs 2
+	$(BIN)/rcmodel sweep $(SWEEP_GRID) --out book/athletes --jobs 2
+	$(BIN)/rcmodel sweep $(SWEEP_ALL) --out book/athletes --jobs 2
+	@$(STAMPED) write sweep $(SWEEP_WORDS)
 
 live: $(STAMP)
 	$(BIN)/voila book/interactive.ipynb --port=8866 --Voila.ip=127.0.0.1 --no-browser

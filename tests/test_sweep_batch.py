@@ -261,19 +261,21 @@ def test_hostile_name_is_escaped_in_the_title_and_the_outputs(two_runs):
 
 
 @pytest.mark.slow
-def test_report_embeds_plotlyjs_once_before_its_first_figure(two_runs, tmp_path):
-    from nbconvert import HTMLExporter
+def test_report_carries_no_plotlyjs_and_its_export_inlines_it_once(two_runs, tmp_path):
+    from rcmodel.report import export
 
-    nb = nbformat.reads(two_runs["after"]["alice.ipynb"].decode(), as_version=4)
+    raw = two_runs["after"]["alice.ipynb"]
+    nb = nbformat.reads(raw.decode(), as_version=4)
     outputs = [o for c in nb.cells for o in c.get("outputs", [])]
     html = [o.get("data", {}).get("text/html", "") for o in outputs]
-    with_js = [i for i, h in enumerate(html) if "plotly.js v" in h]
-    figures = [i for i, h in enumerate(html) if "Plotly.newPlot" in h]
-    assert len(with_js) == 1 and len(figures) >= 4 and with_js[0] < min(figures)
-    page, _ = HTMLExporter().from_notebook_node(nb)
+    assert not [h for h in html if "plotly.js v" in h]  # the site loads plotly.js once, not each report
+    assert len([h for h in html if "Plotly.newPlot" in h]) >= 4
+    assert len(raw) < 1_500_000
+    (tmp_path / "alice.ipynb").write_bytes(raw)
+    page = export.export_html(tmp_path / "alice.ipynb").read_text(encoding="utf-8")
     assert page.count("* plotly.js v") == 1
     assert page.index("* plotly.js v") < page.index("Plotly.newPlot")
-    assert 'src="https://cdn.plot.ly' not in page
+    assert 'src="https://' not in page
 
 
 # ---------------------------------------------------------------------------------------------
