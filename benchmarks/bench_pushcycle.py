@@ -12,7 +12,7 @@ timed in the same run:
   by position, timed on a sample and scaled;
 * one 100 m race from rest (:func:`rcmodel.model.push.sprint.simulate` at the pelvis (100, 50) mm)
   <= 200 ms; reference: the same race re-integrated push by push with ``solve_ivp``
-  (:func:`rcmodel.model.push.sprint.reference_race`, given the model's decisions).
+  (``tests/_push_reference.py``, given the model's decisions).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -30,6 +31,9 @@ from rcmodel.model.push import cruise, stroke
 from rcmodel.model.push import seat as push_seat
 from rcmodel.model.push import sprint as push_sprint
 from rcmodel.model.search import grid_mm
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import _push_reference  # noqa: E402  (the test-only reference race)
 
 TARGETS_S = {"cycle": 0.050, "map": 10.0, "race": 0.200}
 
@@ -69,7 +73,7 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
         return c.f0_N + c.f2_N_s2_m2 * v * v
 
     def rhs(_t, y):
-        f = push_sprint.force_at(setup, params, (x_m, y_m), beta, a0 - y[0], y[1], model)
+        f = _push_reference.force_at(setup, params, (x_m, y_m), beta, a0 - y[0], y[1], model)
         return [y[1] / rw, (c.arms * f * c.rim_radius_m / rw - resist(y[1])) / m]
 
     def released(_t, y):
@@ -128,7 +132,7 @@ def main() -> int:
     push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=10.0)      # warm-up
     t_race, race = best_of(lambda: push_sprint.simulate(setup, params, 0.100, 0.050), 3, "race")
     t0 = time.perf_counter()
-    ref = push_sprint.reference_race(setup, params, 0.100, 0.050, pushes=race.pushes)
+    ref = _push_reference.reference_race(setup, params, 0.100, 0.050, pushes=race.pushes)
     t_rref = time.perf_counter() - t0
     t_m, t_r = race.summary["t_100m_s"], ref["t_100m_s"]
     print(f"100 m race ({race.summary['pushes']} pushes): {t_race * 1e3:.0f} ms (target "

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+import _push_reference
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
 from rcmodel.model.push import sprint as push_sprint
@@ -61,7 +62,7 @@ def test_race_against_solve_ivp(paper):
     """30 m from rest, push by push, re-integrated with solve_ivp from kinematics at every alpha."""
     setup, params = paper
     r = push_sprint.simulate(setup, params, 0.100, 0.050, distance_m=30.0)
-    ref = push_sprint.reference_race(setup, params, 0.100, 0.050, distance_m=30.0)
+    ref = _push_reference.reference_race(setup, params, 0.100, 0.050, distance_m=30.0)
     assert ref["pushes"] == r.summary["pushes"]
     # the model's first push from rest is timed with a constant force per 0.5 deg (~1e-4 s)
     assert r.summary["t_30m_s"] == pytest.approx(ref["t_30m_s"], abs=5e-4)
