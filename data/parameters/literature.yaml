@@ -18,8 +18,8 @@ wheel_inertia_kg_m2: 0.065            # ASSUMPTION per rear wheel: no racing val
 recovery_shoulder_speed_deg_s: 506.3  # peak shoulder angular velocity in recovery, elite Chinese racers at maximal speed (A)
 recovery_elbow_speed_deg_s: 465.6     # peak elbow angular velocity in recovery, same source (A)
 recovery_profile_factor: 1.875        # minimum-jerk peak/mean speed, Flash & Hogan 1985 J Neurosci 5:1688
-recovery_min_s: 0.15                  # ASSUMPTION: measured recovery 0.252 +- 0.103 s (A) minus one SD (D); no minimum found
+recovery_min_s: 0.0                   # optional user floor on the recovery time: off (the old default 0.15 s was an ASSUMPTION)
 contact_rule: optimal                 # catch and release for the highest mean speed
-recovery_rule: joints                 # recovery duration from the joint ranges
+recovery_rule: dynamics               # the arm's minimum-time recovery: de Leva 1996 inertia, the push's maximal joint torques (rcmodel.model.push.recovery)
 seat_constraint: none                 # ASSUMPTION switch: wheel_top = shoulder no lower than the wheel top
 overrides: {}

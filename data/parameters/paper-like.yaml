@@ -25,9 +25,9 @@ wheel_inertia_kg_m2: 0.065
 recovery_shoulder_speed_deg_s: 506.3
 recovery_elbow_speed_deg_s: 465.6
 recovery_profile_factor: 1.875
-recovery_min_s: 0.15
+recovery_min_s: 0.0
 contact_rule: optimal
-recovery_rule: joints
+recovery_rule: dynamics
 seat_constraint: none
 overrides:
   limits.elbow_deg:

@@ -25,7 +25,7 @@ CHOICES: dict[str, tuple[str, ...]] = {
     "alpha_label": ("ours", "along_push"),
     "hand_contact": ("grip", "press", "free"),
     "contact_rule": ("optimal", "window"),
-    "recovery_rule": ("joints", "revolution"),
+    "recovery_rule": ("dynamics", "joints", "revolution"),
     "seat_constraint": ("none", "wheel_top"),
     "drag_posture": ("frontal_area", "forte_range", "fixed"),
 }
@@ -61,6 +61,8 @@ DESCRIPTIONS: dict[tuple[str, str], str] = {
     ("hand_contact", "free"): "cycle model: no contact condition (the paper's step energy)",
     ("contact_rule", "optimal"): "cycle model: catch and release for the highest mean speed",
     ("contact_rule", "window"): "cycle model: push the reach window until it stops paying",
+    ("recovery_rule", "dynamics"): "push model: the arm's minimum-time recovery (its inertia and "
+                                   "maximal torques), hand matched to the rim at the catch",
     ("recovery_rule", "joints"): "cycle model: recovery from the joint ranges at recovery speed",
     ("recovery_rule", "revolution"): "cycle model: recovery over the rest of the revolution",
     ("seat_constraint", "none"): "cycle model seat search: no constraint beyond the box",

@@ -454,12 +454,14 @@ class Params:
     recovery_elbow_speed_deg_s: float = _spec(465.6, 50.0, 3000.0, unit="deg/s")
     #: Peak over mean joint speed of the recovery motion (minimum jerk: 15/8; 1: constant).
     recovery_profile_factor: float = _spec(1.875, 1.0, 3.0)
-    #: Shortest recovery; ASSUMPTION (measured 0.252 +- 0.103 s; minimum not found).
-    recovery_min_s: float = _spec(0.15, 0.0, 2.0, unit="s")
+    #: Optional user floor on the recovery time (0: off; the recovery comes from the arm's
+    #: dynamics, ``recovery_rule: dynamics``).
+    recovery_min_s: float = _spec(0.0, 0.0, 2.0, unit="s")
     #: Catch and release: ``optimal`` (highest mean speed) or ``window`` (whole reach window).
     contact_rule: str = "optimal"
-    #: Recovery duration from the ``joints`` ranges, or the rest of the ``revolution``.
-    recovery_rule: str = "joints"
+    #: Recovery duration from the arm's ``dynamics`` (rcmodel.model.push.recovery), the
+    #: ``joints`` ranges at the measured recovery speeds, or the rest of the ``revolution``.
+    recovery_rule: str = "dynamics"
     #: Seat search constraint of the cycle model: ``none``, or ``wheel_top`` (shoulder no lower
     #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.push.seat.allowed).
     seat_constraint: str = "none"

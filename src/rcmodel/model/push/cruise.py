@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.errors import InputError
+from rcmodel.model.push.recovery import CATCH_RULES
 from rcmodel.model.push.stroke import (
     H_RAD,
     PushTerms,
@@ -22,23 +23,26 @@ from rcmodel.model.push.stroke import (
     coast,
     coast_time,
     force,
+    hand_speed_m_s,
     push,
-    recovery_time_s,
     segment,
     simpson,
+    state_recovery,
     terms,
 )
 
 
-def _recover(t: PushTerms, pos, c_i, r_i, v_release, theta_rad):
-    """Recovery duration, end speed and distance of each row (closed form)."""
+def _recover(t: PushTerms, pos, c_i, r_i, v_release, theta_rad, v_catch=None):
+    """Recovery duration, end speed and distance of each row (closed form; ``v_catch``: the chair's
+    speed at the next catch, which the ``dynamics`` recovery matches the hand to; default the
+    release speed)."""
     c = t.c
     kw = dict(mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
     if c.recovery_rule == "revolution":
         dist = (2 * np.pi - theta_rad) * c.wheel_radius_m
         dur = coast_time(v_release, dist, **kw)
     else:
-        dur = recovery_time_s(t.q[pos, 2 * r_i], t.q[pos, 2 * c_i], c)
+        dur = state_recovery(t, pos, c_i, r_i, v_release, v_catch)
     v_end, dist = coast(v_release, np.where(np.isfinite(dur), dur, 0.0), **kw)
     return dur, v_end, dist
 
@@ -51,7 +55,7 @@ def periodic(t: PushTerms, pos, c_i, r_i, v_start_m_s, *, tol_m_s=1e-10, max_ite
 
     def gap(vc, guess):
         tr = push(t, pos, c_i, n, vc, v_guess=guess)
-        dur, v_end, dist = _recover(t, pos, c_i, r_i, tr.release_speed_m_s, n * H_RAD)
+        dur, v_end, dist = _recover(t, pos, c_i, r_i, tr.release_speed_m_s, n * H_RAD, vc)
         return 0.5 * m * (v_end ** 2 - vc ** 2), tr, dur, dist
 
     x0 = np.asarray(v_start_m_s, float)
@@ -102,6 +106,7 @@ class Cruise:
     work_per_push_J: np.ndarray
     resistive_energy_J: np.ndarray
     steady_speed_m_s: np.ndarray
+    hand_speed_catch_m_s: np.ndarray
     reason: np.ndarray
     trace: object = None
 
@@ -125,6 +130,8 @@ class Cruise:
             "resistive_energy_J": float(g["resistive_energy_J"]),
             "push_time_s": float(g["push_time_s"]), "recovery_time_s": float(g["recovery_time_s"]),
             "speed_catch_m_s": float(g["speed_catch_m_s"]),
+            "hand_speed_catch_m_s": float(g["hand_speed_catch_m_s"]),
+            "catch_rule": CATCH_RULES[0],
             "reason": str(g["reason"]),
         }
 
@@ -168,6 +175,7 @@ def solve_terms(t: PushTerms, *, catch_i=None, release_i=None, hold_speed=False,
         cycle_t = t_push + dur
         out["v_mean_m_s"][ok] = (c.wheel_radius_m * theta + dist) / cycle_t
         out["speed_catch_m_s"][ok] = v_tr[:, 0]
+        out["hand_speed_catch_m_s"][ok] = hand_speed_m_s(c, v_tr[:, 0])   # matched catch
         out["speed_min_m_s"][ok] = np.where(inside, v_tr, np.inf).min(1)
         out["speed_max_m_s"][ok] = np.where(inside, v_tr, -np.inf).max(1)
         out["push_time_s"][ok], out["recovery_time_s"][ok] = t_push, dur

@@ -116,7 +116,9 @@ class _Decisions:
         self.t, self.P, self.B = t, n_pos, n_beta
         self.W = min(2 * BETA_WINDOW + 1, n_beta)
         self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
-        self.trec = stroke.pair_recovery(t, self.c_i, self.r_i)
+        # the dynamics recovery depends on the speed: computed per call for the scored pairs
+        self.trec = (None if t.c.recovery_rule == "dynamics"
+                     else stroke.pair_recovery(t, self.c_i, self.r_i))
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -129,8 +131,8 @@ class _Decisions:
         dist = c.wheel_radius_m * (r_i - c_i) * stroke.H_RAD
         vv = v[:, None]
         f = c.f0_N + c.f2_N_s2_m2 * vv * vv
-        gain = work - f * (dist + vv * trec)
         with np.errstate(divide="ignore", invalid="ignore"):
+            gain = work - f * (dist + vv * trec)
             rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
         return np.where(ok & (gain > 0), rate, -np.inf)
 
@@ -158,7 +160,7 @@ class _Decisions:
             q = (aa * G + bb).reshape(rows.size, -1)
         take = np.take_along_axis
         s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        take(self.ok[rows], q, 1), take(self.trec[rows], q, 1))
+                        take(self.ok[rows], q, 1), self._pair_recovery(rows, q, vr))
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -172,6 +174,14 @@ class _Decisions:
             edge |= ((ab == a0 - PAIR_WINDOW) & (ab > 0)) | ((ab == a0 + PAIR_WINDOW) & (ab < G - 1))
             edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
         return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
+
+    def _pair_recovery(self, rows, q, v):
+        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v``."""
+        if self.trec is not None:
+            return np.take_along_axis(self.trec[rows], q, 1)
+        c_i = np.take_along_axis(self.c_i[rows], q, 1)
+        r_i = np.take_along_axis(self.r_i[rows], q, 1)
+        return stroke.state_recovery(self.t, rows[:, None], c_i, r_i, v[:, None])
 
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
@@ -188,7 +198,7 @@ class _Decisions:
         # +-1 coarse step around the best pair, at 1 node
         sub = self.t.rows(rows)
         c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
-        trec = stroke.pair_recovery(sub, c_i, r_i)
+        trec = stroke.pair_recovery(sub, c_i, r_i, v)
         s = self._score(rows, v, cum, c_i, r_i, ok, trec)
         j = np.argmax(s, 1)
         m = np.arange(len(pos))
@@ -331,7 +341,8 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
         if c.recovery_rule == "revolution":
             t_rec = stroke.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
         else:
-            t_rec = stroke.recovery_time_s(q_rel, q_cat, c)
+            t_rec = stroke.recovery_time_s(q_rel, q_cat, c) if c.recovery_rule != "dynamics" else \
+                _dynamic_recovery(t, pos * B + beta, ci, ci + n, v_rel, kw)
         v_end, d_rec = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
         d_push = c.wheel_radius_m * theta
         n_push[pos] += 1
@@ -383,6 +394,17 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                     reason[p], alive[p] = "stalled", False
     return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_finish_m_s=v_fin, pushes=n_push,
                  reason=reason, trace=trace, rows=rows)
+
+
+def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
+    """The ``dynamics`` recovery time after a push: the hand is matched at the catch to the
+    chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
+    iterations from the release speed; the speed falls by ~1 % over a recovery)."""
+    t_rec = stroke.state_recovery(t, rows, c_i, r_i, v_rel)
+    for _ in range(passes - 1):
+        v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
+        t_rec = stroke.state_recovery(t, rows, c_i, r_i, v_rel, v_end)
+    return t_rec
 
 
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):

@@ -477,7 +477,14 @@ class _Balance:
         if not keep.any():
             keep[:1] = True
         self.c_i, self.r_i, self.ok = c_i[:, keep], r_i[:, keep], ok[:, keep]
-        self.t_rec = pair_recovery(t, self.c_i, self.r_i)
+        if t.c.recovery_rule == "dynamics":     # speed-dependent: the boundary states per pair
+            rows = np.arange(t.q.shape[0])[:, None]
+            self.t_rec = None
+            self.q_r, self.q_c = t.q[rows, 2 * self.r_i], t.q[rows, 2 * self.c_i]
+            self.a_r, self.a_c = t.a[rows, 2 * self.r_i], t.a[rows, 2 * self.c_i]
+            self.beta = t.beta_rad[:, None]
+        else:
+            self.t_rec = pair_recovery(t, self.c_i, self.r_i)
         self.dist0 = t.c.wheel_radius_m * (self.r_i - self.c_i) * H_RAD
         first = self.c_i.min(1)              # there is at least one column
         span = self.r_i.max(1) - first
@@ -495,9 +502,19 @@ class _Balance:
         new = object.__new__(_Balance)
         new.__dict__.update(self.__dict__, sub=self.sub.rows(idx), flat=None,
                             rc=(self.rc[0][idx], self.rc[1][idx]),
-                            **{k: self.__dict__[k][idx] for k in ("c_i", "r_i", "ok", "t_rec",
-                                                                  "dist0")})
+                            **{k: self.__dict__[k][idx] for k in _Balance._ROWS
+                               if self.__dict__.get(k) is not None})
         return new
+
+    _ROWS = ("c_i", "r_i", "ok", "t_rec", "dist0", "q_r", "q_c", "a_r", "a_c", "beta")
+
+    def recovery(self, v):
+        """Recovery time of every pair at chair speed v (P,) [s]."""
+        if self.t_rec is not None:
+            return self.t_rec
+        u = hand_speed_m_s(self.c, v)[:, None, None]
+        return recovery_time_s(self.q_r, self.q_c, self.c, w_release_rad_s=self.a_r * u,
+                               w_catch_rad_s=self.a_c * u, beta_rad=self.beta)
 
     def __call__(self, v):
         c = self.c
@@ -512,7 +529,10 @@ class _Balance:
         if c.recovery_rule == "revolution":
             w -= f * (2 * np.pi * c.wheel_radius_m)
         else:
-            w -= f * (self.dist0 + v[:, None] * self.t_rec)
+            t_rec = self.recovery(v)
+            with np.errstate(invalid="ignore"):
+                w -= f * (self.dist0 + v[:, None] * t_rec)
+            w[~np.isfinite(t_rec)] = -np.inf
         w[~self.ok] = -np.inf
         return w
 
@@ -554,7 +574,8 @@ def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_i
             cur_balance = balance.rows(cur)
         m = live[cur]
         lo_, hi_, gl, gh, sd = lo[cur], hi[cur], g_lo[cur], g_hi[cur], side[cur]
-        x = hi_ - gh * (hi_ - lo_) / (gh - gl)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = hi_ - gh * (hi_ - lo_) / (gh - gl)
         x = np.where((x > lo_) & (x < hi_), x, 0.5 * (lo_ + hi_))
         g = cur_balance(x).max(1, initial=-np.inf)
         pos = g > 0

@@ -1,0 +1,334 @@
+"""The recovery from the arm's own dynamics: the minimum-time return of the hand to the rim.
+
+Between release and catch the hands are off the rims; the arm is the two-link chain of
+:mod:`rcmodel.model.body.armdynamics` (masses, centres of mass and inertias of
+:mod:`rcmodel.model.body.inertia`, de Leva 1996), shoulder fixed, driven by the same maximal joint
+torques as the push (:func:`rcmodel.model.push.stroke.arm_torque_model`, one arm), in both
+directions: a joint turning the way its torque acts gives at most its concentric torque at that
+speed, against its motion at most its eccentric bound (:func:`rcmodel.model.body.handforce.torque_bounds`,
+the push's own rule). The recovery time is the solution of
+
+.. math:: \\min T \\quad\\text{s.t.}\\quad M(q)\\ddot q + h(q, \\dot q) + G(q) = \\tau,\\quad
+          \\tau_{lo}(q, \\dot q) \\le \\tau \\le \\tau_{hi}(q, \\dot q),\\quad q_{lo} \\le q \\le q_{hi},
+
+.. math:: (q, \\dot q)(0) = (q_r, a_r u_r),\\qquad (q, \\dot q)(T) = (q_c, a_c u_c),
+
+from the release state (the hand moving with the rim: the joint speeds are a = dq/ds at the release,
+times the rim's speed at the hand u_r = v_r R_rim / R_wheel) to the catch state.
+
+**Catch rule (``catch_rule: matched``, our choice).** The hand arrives on the rim at the catch
+angle moving with the rim, u_c = v_c R_rim / R_wheel with v_c the chair's speed at the catch: no
+impact and no braking force at contact. Measured: hand speeds at contact of 7.2-9.3 m/s (Lewis et al.
+2018, frame and chair speed not stated), a braking tangential force down to -78 N early in the push
+at speed (Chenier et al. 2020) and the peak hand speed at the end of the recovery (Wang et al. 1995):
+racers arrive somewhat faster or slower than the rim. A mismatch would need a contact (impact)
+model the data do not give; the matched catch is the mismatch-free limit and is stated with every
+result (``catch_rule`` in the JSON), and the hand's speed at the catch is reported in both the
+chair's and the ground's frame.
+
+Solved two ways:
+
+:func:`solve` (full)
+    direct collocation (Hermite-Simpson, compressed form, ``n`` intervals on a free final time;
+    Betts 2010, Practical Methods for Optimal Control, ch. 4) with scipy's SLSQP. The torques are
+    written tau = tau_lo + s (tau_hi - tau_lo) with activations 0 <= s <= 1 at the nodes and
+    midpoints, so that the torque limits and the joint limits are simple bounds; the constraint
+    Jacobian is a forward difference evaluated in one vectorised batch. The answer is checked by
+    re-integrating its controls with ``solve_ivp`` (``end_error``).
+:func:`approx_time` (fast, for maps and races)
+    each joint on its own as a double integrator with constant accelerations between its two
+    boundary states (time-optimal: bang-bang with one switch, closed form, :func:`_bang_bang`):
+    the inertia det M / M_kk the joint meets when the other is free, gravity and the torques at the
+    mean pose, the velocity factor at the joint's mean boundary speed, T = max over the joints. Its
+    error against :func:`solve` is measured by
+    :func:`rcmodel.studies.rhythm.approximation_error` and stated in the book and in
+    :data:`APPROX_ERROR_BOUND` (tested); it neglects the coupling of the joints, so it is not a bound.
+
+Not modelled: the trunk's motion, the arm's abduction and the shoulder's 3-D motion (the recovery
+arc of real racers leaves the wheel's plane), the hand's clearance from the wheel, the wrist.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from rcmodel.model.body import armdynamics, handforce, inertia
+
+CATCH_RULES = ("matched",)
+#: Collocation intervals of :func:`solve`.
+N_INTERVALS = 16
+#: Joint speeds are scaled by this in the collocation's unknowns [rad/s].
+W_SCALE = 10.0
+#: Largest relative error of :func:`approx_time` against :func:`solve` over the measured cases
+#: (:func:`rcmodel.studies.rhythm.approximation_error`); tests hold the approximation to it.
+APPROX_ERROR_BOUND = 0.75
+
+
+@dataclass(frozen=True)
+class Arm:
+    """Everything the recovery needs about one arm: link inertia, torque model, velocity scale
+    (as in the push), joint limits (q_lo, q_hi) [rad] in (shoulder, elbow flexion) and g."""
+
+    inertia: inertia.ArmInertia
+    model: object
+    velocity_scale: float
+    q_lo: tuple
+    q_hi: tuple
+    g_m_s2: float = 9.81
+
+    @functools.cached_property
+    def speed_caps(self):
+        """Per actuator, the joint speed [rad/s] where its velocity factor
+        T(q_ref, k omega) / T(q_ref, 0) falls to 0.02 (k the velocity scale): the fastest speed the
+        approximation lets a joint reach."""
+        u = np.linspace(0.0, 60.0, 6001)
+        out = []
+        for act in range(4):
+            q_ref = _reference_angle(self.model, act)
+            f = (np.asarray(self.model.torque(act, q_ref, self.velocity_scale * u), float)
+                 / float(self.model.torque(act, q_ref, 0.0)))
+            out.append(float(u[np.argmax(f < 0.02)] if (f < 0.02).any() else u[-1]))
+        return tuple(out)
+
+
+def _reference_angle(model, actuator):
+    """An angle at which the torque model is strong (the velocity factor's reference)."""
+    if getattr(model, "angle_params", None) is not None:
+        p = model.angle_params[actuator]
+        return float(p[1] if model.angle_kind == "cosine" else p[0])
+    angles = model.table[actuator][0]
+    return float(0.5 * (angles[0] + angles[-1]))
+
+
+def arm_for(setup, params, model) -> Arm:
+    """The :class:`Arm` of an athlete file and parameter set, with the push's torque ``model``."""
+    lim = setup.limits
+    s_lo, s_hi = np.deg2rad(lim.shoulder_deg)
+    g_lo, g_hi = np.deg2rad(lim.elbow_deg)
+    return Arm(inertia=inertia.for_setup(setup), model=model,
+               velocity_scale=float(params.velocity_scale),
+               q_lo=(float(s_lo), float(np.pi - g_hi)), q_hi=(float(s_hi), float(np.pi - g_lo)),
+               g_m_s2=float(setup.environment.gravity_m_s2))
+
+
+def torque_limits(arm: Arm, q, w):
+    """(tau_lo, tau_hi) [N m], ``S + (2,)``, at joint angles q and speeds w (flexion positive)."""
+    q, w = np.asarray(q, float), np.asarray(w, float)
+    m = arm.model
+    sp = arm.velocity_scale * np.abs(w)
+    iso = np.stack([np.stack([m.torque(2 * j + d, q[..., j], 0.0) for d in (0, 1)], -1)
+                    for j in (0, 1)], -2)
+    conc = np.stack([np.stack([m.torque(2 * j + d, q[..., j], sp[..., j]) for d in (0, 1)], -1)
+                     for j in (0, 1)], -2)
+    return handforce.torque_bounds(iso, conc, w)
+
+
+# ------------------------------------------------------------------------------------------
+# full solution: Hermite-Simpson collocation, SLSQP
+# ------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Solution:
+    """One minimum-time recovery: ``time_s``; node times ``t_s`` (n+1,), ``q_rad``, ``w_rad_s``
+    (n+1, 2), activations ``s`` (2n+1, 2: nodes and midpoints), torques ``tau_Nm`` at the nodes,
+    ``success`` (SLSQP converged), ``end_error`` (max |state error| at T when the controls are
+    re-integrated with solve_ivp [rad, rad/s])."""
+
+    time_s: float
+    t_s: np.ndarray
+    q_rad: np.ndarray
+    w_rad_s: np.ndarray
+    s: np.ndarray
+    tau_Nm: np.ndarray
+    success: bool
+    message: str
+    end_error: float
+
+
+def _rhs(arm, beta, x, s):
+    """d/dt of the scaled state (q, w / W_SCALE) for activations s (any leading shape)."""
+    q, w = x[..., :2], x[..., 2:] * W_SCALE
+    lo, hi = torque_limits(arm, q, w)
+    tau = lo + s * (hi - lo)
+    acc = armdynamics.acceleration(q, w, tau, arm.inertia, beta, arm.g_m_s2)
+    return np.concatenate([w, acc / W_SCALE], -1)
+
+
+def _split(z, n):
+    nx = 4 * (n + 1)
+    x = z[..., :nx].reshape(z.shape[:-1] + (n + 1, 4))
+    s = z[..., nx:nx + 2 * (2 * n + 1)].reshape(z.shape[:-1] + (2 * n + 1, 2))
+    return x, s, z[..., -1]
+
+
+def _constraints(arm, beta, z, n, x0, x1):
+    x, s, T = _split(z, n)
+    h = (T / n)[..., None, None]
+    f = _rhs(arm, beta, x, s[..., ::2, :])
+    xa, xb, fa, fb = x[..., :-1, :], x[..., 1:, :], f[..., :-1, :], f[..., 1:, :]
+    xm = 0.5 * (xa + xb) + h / 8 * (fa - fb)
+    fm = _rhs(arm, beta, xm, s[..., 1::2, :])
+    d = xb - xa - h / 6 * (fa + 4 * fm + fb)
+    lead = z.shape[:-1]
+    return np.concatenate([d.reshape(lead + (-1,)), x[..., 0, :] - x0, x[..., -1, :] - x1], -1)
+
+
+def _hermite(q0, w0, q1, w1, T, t):
+    """Cubic Hermite q(t), w(t) between two states (the collocation's first guess)."""
+    r = (t / T)[:, None]
+    h00, h10, h01, h11 = 2 * r**3 - 3 * r**2 + 1, r**3 - 2 * r**2 + r, -2 * r**3 + 3 * r**2, r**3 - r**2
+    q = h00 * q0 + h10 * T * w0 + h01 * q1 + h11 * T * w1
+    d00, d10, d01, d11 = 6 * r**2 - 6 * r, 3 * r**2 - 4 * r + 1, -6 * r**2 + 6 * r, 3 * r**2 - 2 * r
+    w = (d00 * q0 + d10 * T * w0 + d01 * q1 + d11 * T * w1) / T
+    return q, w
+
+
+def solve(arm: Arm, beta_rad, q0, w0, q1, w1, *, n=N_INTERVALS, guess_s=None, maxiter=300,
+          check=True) -> Solution:
+    """The minimum-time recovery of one case (module docstring); angles [rad], speeds [rad/s]."""
+    from scipy.optimize import minimize
+
+    q0, w0, q1, w1 = (np.asarray(v, float).reshape(2) for v in (q0, w0, q1, w1))
+    beta = float(beta_rad)
+    T0 = float(guess_s) if guess_s is not None else float(
+        approx_time(arm, beta, q0[None], w0[None], q1[None], w1[None])[0])
+    T0 = min(max(T0, 0.05), 2.0)
+    tn = np.linspace(0.0, T0, n + 1)
+    qg, wg = _hermite(q0, w0, q1, w1, T0, tn)
+    lo_q, hi_q = np.array(arm.q_lo), np.array(arm.q_hi)
+    qg = np.clip(qg, lo_q, hi_q)
+    x_guess = np.concatenate([qg, wg / W_SCALE], 1)
+    z0 = np.concatenate([x_guess.ravel(), np.full(2 * (2 * n + 1), 0.5), [T0]])
+    x0 = np.concatenate([q0, w0 / W_SCALE])
+    x1 = np.concatenate([q1, w1 / W_SCALE])
+    w_cap = 40.0 / W_SCALE
+    bx = np.tile(np.r_[lo_q, -w_cap, -w_cap], n + 1), np.tile(np.r_[hi_q, w_cap, w_cap], n + 1)
+    # the boundary states themselves may sit a hair outside the limits (the push's grid)
+    bx[0][:4], bx[1][:4] = np.minimum(bx[0][:4], x0), np.maximum(bx[1][:4], x0)
+    bx[0][-4:], bx[1][-4:] = np.minimum(bx[0][-4:], x1), np.maximum(bx[1][-4:], x1)
+    ns = 2 * (2 * n + 1)
+    lb = np.r_[bx[0], np.zeros(ns), 0.01]
+    ub = np.r_[bx[1], np.ones(ns), 3.0]
+    z0 = np.clip(z0, lb, ub)
+    nz = z0.size
+    eps = 1e-7
+
+    def cons(z):
+        return _constraints(arm, beta, z, n, x0, x1)
+
+    def jac(z):
+        zz = z[None, :] + eps * np.eye(nz)
+        return ((_constraints(arm, beta, zz, n, x0, x1) - cons(z)[None, :]) / eps).T
+
+    e_t = np.zeros(nz)
+    e_t[-1] = 1.0
+    res = minimize(lambda z: z[-1], z0, jac=lambda z: e_t, method="SLSQP",
+                   bounds=list(zip(lb, ub, strict=True)),
+                   constraints=[{"type": "eq", "fun": cons, "jac": jac}],
+                   options={"maxiter": maxiter, "ftol": 1e-10})
+    x, s, T = _split(res.x, n)
+    T = float(T)
+    tn = np.linspace(0.0, T, n + 1)
+    q, w = x[:, :2], x[:, 2:] * W_SCALE
+    lo, hi = torque_limits(arm, q, w)
+    tau = lo + s[::2] * (hi - lo)
+    feasible = float(np.max(np.abs(cons(res.x)))) < 1e-6
+    err = _reintegrate(arm, beta, x0, x1, s, T, n) if check else np.nan
+    return Solution(time_s=T, t_s=tn, q_rad=q, w_rad_s=w, s=s, tau_Nm=tau,
+                    success=bool(res.success and feasible), message=str(res.message),
+                    end_error=err)
+
+
+def _reintegrate(arm, beta, x0, x1, s, T, n):
+    """Max |end state - catch state| [rad, rad/s] with the activations interpolated (piecewise
+    quadratic through node, midpoint, node) and the dynamics integrated by solve_ivp."""
+    from scipy.integrate import solve_ivp
+
+    ts = np.linspace(0.0, T, 2 * n + 1)
+
+    def act(t):
+        k = min(int(t / T * n), n - 1)
+        r = t / (T / n) - k
+        a, m, b = s[2 * k], s[2 * k + 1], s[2 * k + 2]
+        return a * (1 - r) * (1 - 2 * r) + 4 * m * r * (1 - r) + b * r * (2 * r - 1)
+
+    sol = solve_ivp(lambda t, x: _rhs(arm, beta, x, np.clip(act(t), 0, 1)), (0.0, T), x0,
+                    rtol=1e-9, atol=1e-10, t_eval=ts[-1:])
+    d = sol.y[:, -1] - x1
+    return float(np.max(np.abs(np.r_[d[:2], d[2:] * W_SCALE])))
+
+
+# ------------------------------------------------------------------------------------------
+# fast approximation: each joint alone, bang-bang at constant accelerations, closed form
+# ------------------------------------------------------------------------------------------
+
+def _bang_bang(d, v0, v1, a_up, a_dn, cap_up, cap_dn):
+    """Minimum time [s] of a double integrator from (0, v0) to (d, v1) with accelerations
+    a_up (towards +) and a_dn (towards -) and speeds within [-cap_dn, cap_up] (one switch, a cruise
+    at the cap if the distance needs more); inf where v1 lies beyond the caps.
+
+    Below both ends (first -, then +): d = (v0^2 - v_s^2)/(2 a_dn) + (v1^2 - v_s^2)/(2 a_up);
+    above both ends (first +, then -): d = (v_s^2 - v0^2)/(2 a_up) + (v_s^2 - v1^2)/(2 a_dn).
+    """
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ka, kd = 0.5 / a_up, 0.5 / a_dn
+        best = np.full(np.shape(d), np.inf)
+        # first -, then +: switch speed v_s <= min(v0, v1), v_s >= -cap_dn
+        vs2 = (v0 * v0 * kd + v1 * v1 * ka - d) / (kd + ka)
+        for sign in (-1.0, 1.0):
+            vs = sign * np.sqrt(np.maximum(vs2, 0.0))
+            ok = (vs2 >= 0) & (vs <= np.minimum(v0, v1) + 1e-12)
+            t = (v0 - vs) / a_dn + (v1 - vs) / a_up
+            over = vs < -cap_dn                               # cruise at -cap_dn
+            x_ph = (v0 * v0 - cap_dn ** 2) * kd + (v1 * v1 - cap_dn ** 2) * ka
+            t_cap = (v0 + cap_dn) / a_dn + (v1 + cap_dn) / a_up + (x_ph - d) / cap_dn
+            t = np.where(over, t_cap, t)
+            best = np.where(ok & (t < best), t, best)
+        # first +, then -: v_s >= max(v0, v1), v_s <= cap_up
+        vs2 = (d + v0 * v0 * ka + v1 * v1 * kd) / (ka + kd)
+        for sign in (-1.0, 1.0):
+            vs = sign * np.sqrt(np.maximum(vs2, 0.0))
+            ok = (vs2 >= 0) & (vs >= np.maximum(v0, v1) - 1e-12)
+            t = (vs - v0) / a_up + (vs - v1) / a_dn
+            over = vs > cap_up
+            x_ph = (cap_up ** 2 - v0 * v0) * ka + (cap_up ** 2 - v1 * v1) * kd
+            t_cap = (cap_up - v0) / a_up + (cap_up - v1) / a_dn + (d - x_ph) / cap_up
+            t = np.where(over, t_cap, t)
+            best = np.where(ok & (t < best), t, best)
+    return np.where((v1 > cap_up) | (v1 < -cap_dn), np.inf, best)
+
+
+def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
+    """The fast recovery time [s] of many cases (``q*``, ``w*`` shape ``S + (2,)``, beta
+    broadcast against ``S``; module docstring); inf where the catch asks a joint for a speed its
+    muscles cannot reach (velocity factor below 0.02).
+
+    Per joint: the inertia it meets when the other joint is free, I_j = det M / M_kk (k the other
+    joint), gravity G_j and the torques at the mean pose q_m; accelerations
+    a = (T_j(q_m, omega_m) -+ G_j) / I_j with the concentric torque at the joint's mean boundary
+    speed omega_m = (|w0| + |w1|) / 2 (the velocity factor), then :func:`_bang_bang`; T = max over
+    the joints.
+    """
+    q0, w0, q1, w1 = (np.asarray(v, float) for v in (q0, w0, q1, w1))
+    qm = 0.5 * (q0 + q1)
+    beta = np.asarray(beta_rad, float)
+    m = armdynamics.mass_matrix(qm, arm.inertia)
+    grav = armdynamics.gravity(qm, arm.inertia, beta, arm.g_m_s2)
+    model, k = arm.model, arm.velocity_scale
+    caps = arm.speed_caps
+    out = None
+    det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+    for j in (0, 1):
+        inertia_j = det / m[..., 1 - j, 1 - j]        # the joint's inertia, the other one free
+        wm = k * 0.5 * (np.abs(w0[..., j]) + np.abs(w1[..., j]))
+        t_up = model.torque(2 * j, qm[..., j], wm)
+        t_dn = model.torque(2 * j + 1, qm[..., j], wm)
+        a_up = np.maximum((t_up - grav[..., j]) / inertia_j, 1e-3)
+        a_dn = np.maximum((t_dn + grav[..., j]) / inertia_j, 1e-3)
+        tj = _bang_bang(q1[..., j] - q0[..., j], w0[..., j], w1[..., j], a_up, a_dn,
+                        caps[2 * j], caps[2 * j + 1])
+        out = tj if out is None else np.maximum(out, tj)
+    return out
