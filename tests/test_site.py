@@ -16,7 +16,8 @@ page the test asserts:
   plotly.js's own layout, ``_fullLayout``: labels that take the whole width leave a 2 px plot),
   no figure draws the text "new text" (an annotation without text), and no figure title or axis
   title overlaps another title or runs out of its figure;
-* no table is wider than the article column unless it sits in a horizontally scrollable box;
+* no table is wider than the article column (split it; only a deliberate scroll box of
+  ``rcmodel.figures.tables.show(scroll=True)`` may hold a wider one);
 * the prose passes :func:`check_site.text_problems` (no raw MyST role, no template leftover).
 
 A full-page screenshot of each page is written to ``_build/screenshots/`` for humans to look at.
@@ -93,18 +94,17 @@ _FIGURE_LAYOUT_JS = """(minPx) => [...document.querySelectorAll('.plotly-graph-d
   return {title: String(title).slice(0, 60), small, placeholders, overlaps, outside};
 })"""
 
-#: Tables wider than the article column and not inside a box that scrolls sideways.
+#: Tables wider than the article column. The theme puts every table in a box that scrolls, so a
+#: wide one shows only its first columns: it must be split, unless it is in the box of
+#: rcmodel.figures.tables.show(scroll=True) (``.rcmodel-scroll``), a deliberate scroll.
 _WIDE_TABLES_JS = """() => {
   const article = document.querySelector('article.bd-article') || document.querySelector('main');
   if (!article) return [];
   const limit = article.getBoundingClientRect().width;
   const scrolls = el => {
-    for (let p = el.parentElement; p && p !== article.parentElement; p = p.parentElement) {
-      const o = getComputedStyle(p).overflowX;
-      if ((o === 'auto' || o === 'scroll') && p.getBoundingClientRect().width <= limit + 1)
-        return true;
-    }
-    return false;
+    const box = el.closest('.rcmodel-scroll');
+    return !!box && getComputedStyle(box).overflowX === 'auto'
+      && box.getBoundingClientRect().width <= limit + 1;
   };
   return [...article.querySelectorAll('table')]
     .filter(t => t.getBoundingClientRect().width > limit + 1 && !scrolls(t))
@@ -232,7 +232,7 @@ def test_page_loads_offline_and_draws(page_path, request):
             problems.append(f"figure {f['title']!r}: {f['placeholders']} 'new text' placeholder(s)")
         problems += [f"figure {f['title']!r}: titles overlap: {o}" for o in f["overlaps"]]
         problems += [f"figure {f['title']!r}: title outside the figure: {o!r}" for o in f["outside"]]
-    problems += [f"table wider than the column, not scrollable: {t}" for t in wide_tables]
+    problems += [f"table wider than the content column (split it): {t}" for t in wide_tables]
     problems += _check_site().text_problems(page_path, html)
     assert not problems, f"{page_path} (screenshot {shot.relative_to(ROOT)}):\n" + "\n".join(
         problems

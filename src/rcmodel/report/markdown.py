@@ -49,6 +49,24 @@ def md_table(head: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+#: Columns of one squad-summary table (the first, the athlete, repeated in each): more would run
+#: out of the book's content column (about 690 px).
+MAX_TABLE_COLUMNS = 6
+
+
+def md_tables(head: list[str], rows: list[list[str]], max_columns: int = MAX_TABLE_COLUMNS) -> str:
+    """:func:`md_table`, split into tables of at most ``max_columns`` columns when wider, each
+    repeating the first column (the row's name), so that no table is wider than the page."""
+    if len(head) <= max_columns:
+        return md_table(head, rows)
+    step = max_columns - 1
+    parts = []
+    for start in range(1, len(head), step):
+        cols = [0, *range(start, min(start + step, len(head)))]
+        parts.append(md_table([head[i] for i in cols], [[r[i] for i in cols] for r in rows]))
+    return "\n\n".join(parts)
+
+
 def markdown_html(md: str) -> str:
     """CommonMark plus tables, as HTML; raw HTML in ``md`` is escaped, never passed through."""
     return MarkdownIt("commonmark", {"html": False}).enable("table").render(md)
@@ -285,7 +303,7 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
                       _pair(r, "push_best_shoulder_x_mm", "push_best_shoulder_y_mm"),
                       _fmt(r.get("push_best_v_mean_m_s"))]
         body.append(cells + [md_text(r.get("status", ""))])
-    lines.append(md_table(head, body))
+    lines.append(md_tables(head, body))
     if failures:
         lines += ["", "## Failed runs", "", "The sweep reported these errors (one line each):", ""]
         lines += [f"* {md_text(f, 300)}" for f in failures]

@@ -1,0 +1,124 @@
+"""Tables as the book's pages show them: one helper, one style, every page.
+
+:func:`show` turns a DataFrame into the HTML table a reader sees:
+
+* **units in the headers**: a column named with its unit suffix (``v_mean_m_s``, ``x_mm``,
+  ``push_frequency_hz``, the package's naming rule) is headed ``v_mean [m/s]``; a header that
+  already says its unit (``"v_max [m/s]"``) is kept; underscores become spaces;
+* **booleans as words**: ``True``/``False`` (also as text) print as ``yes``/``no``; a missing value
+  as ``–``;
+* **sensible precision**: a number is rounded to what its unit means (millimetres and degrees
+  whole, speeds and times to 0.01, energies to 0.1; without a unit three significant digits),
+  unless ``digits`` says otherwise for a column; text (already formatted by a study) is kept;
+* **wide tables**: split a table wider than the page's column (``tests/test_site.py`` fails on
+  one); where a reader is better served by one wide table, ``scroll=True`` puts it in a box that
+  scrolls sideways (``.rcmodel-scroll``), the one exception the site test allows.
+
+Figure-layer code only: it formats what a study computed, it computes nothing.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import numbers
+
+#: Unit suffix -> (header unit, decimals). Longest suffixes first (``_m_s2`` before ``_m_s``).
+UNITS: tuple[tuple[str, str, int], ...] = (
+    ("_m_s2", "m/s²", 2), ("_m_s", "m/s", 2), ("_mm", "mm", 0), ("_deg", "°", 0),
+    ("_hz", "Hz", 2), ("_ms", "ms", 0), ("_s", "s", 2), ("_J", "J", 1), ("_N", "N", 0),
+    ("_W", "W", 0), ("_kg", "kg", 1), ("_m2", "m²", 3), ("_m", "m", 2), ("_pct", "%", 1),
+)
+#: Significant digits of a number whose column has no unit.
+PLAIN_DIGITS = 3
+MISSING = "–"
+_STYLE = ("<style>.rcmodel-table{max-width:100%;margin:0.5em 0 1em}.rcmodel-scroll{overflow-x:auto}"
+          ".rcmodel-table table{border-collapse:collapse;font-size:0.9em;width:auto}"
+          ".rcmodel-table th,.rcmodel-table td{padding:0.3em 0.7em;border-bottom:1px solid "
+          "#ddd;vertical-align:top}.rcmodel-table th{font-weight:600;text-align:left;"
+          "border-bottom:2px solid #999}.rcmodel-table td.num{text-align:right;"
+          "font-variant-numeric:tabular-nums;white-space:nowrap}"
+          ".rcmodel-table caption{caption-side:top;text-align:left;font-style:italic}</style>")
+
+
+def header(name) -> tuple[str, int | None]:
+    """``(header text, decimals)`` of a column: its unit from the suffix, if it has one."""
+    text = str(name)
+    if "[" in text:
+        return text, None
+    for suffix, unit, decimals in UNITS:
+        if text.endswith(suffix) and len(text) > len(suffix):
+            return f"{text[: -len(suffix)].replace('_', ' ')} [{unit}]", decimals
+    return text.replace("_", " "), None
+
+
+def cell(value, decimals: int | None = None) -> tuple[str, bool]:
+    """``(text, is a number)`` of one value (see the module docstring for the rules)."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return MISSING, False
+    if isinstance(value, bool) or str(value) in ("True", "False"):
+        return ("yes" if value in (True, "True") else "no"), False
+    if hasattr(value, "item") and not isinstance(value, str):
+        value = value.item()  # a NumPy scalar
+    if isinstance(value, numbers.Integral):
+        return str(value), True
+    if isinstance(value, numbers.Real):
+        if not math.isfinite(value):
+            return str(value), True
+        if decimals is not None:
+            return f"{value:.{decimals}f}", True
+        return f"{value:.{PLAIN_DIGITS}g}", True
+    if isinstance(value, (list, tuple)):
+        parts = [cell(v, decimals)[0] for v in value]
+        return "(" + ", ".join(parts) + ")", False
+    return str(value), False
+
+
+class Table:
+    """An HTML table for a notebook output (``text/html``; ``text/plain`` for other front ends)."""
+
+    def __init__(self, html_text: str, plain: str):
+        self.html, self.plain = html_text, plain
+
+    def _repr_html_(self) -> str:
+        return self.html
+
+    def __repr__(self) -> str:
+        return self.plain
+
+
+def show(df, *, digits: dict | None = None, caption: str | None = None, index: bool = False,
+         rename: dict | None = None, scroll: bool = False) -> Table:
+    """``df`` as the book prints a table (see the module docstring).
+
+    ``digits`` maps a column to its decimals (overriding its unit's); ``rename`` maps a column to
+    the header to print (then no unit is guessed from it, unless the new name has a suffix);
+    ``index`` keeps the index as the first column; ``scroll`` lets a table wider than the page
+    scroll sideways in its box (otherwise split it).
+    """
+    digits, rename = digits or {}, rename or {}
+    if index:
+        df = df.reset_index()
+    heads, rules = [], []
+    for col in df.columns:
+        text, decimals = header(rename.get(col, col))
+        heads.append(text)
+        rules.append(digits.get(col, decimals))
+    rows = []
+    for values in df.itertuples(index=False, name=None):
+        rows.append([cell(v, d) for v, d in zip(values, rules, strict=True)])
+    box = "rcmodel-table rcmodel-scroll" if scroll else "rcmodel-table"
+    parts = [_STYLE, f'<div class="{box}"><table>']
+    if caption:
+        parts.append(f"<caption>{html.escape(caption)}</caption>")
+    parts.append("<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in heads)
+                 + "</tr></thead><tbody>")
+    for row in rows:
+        parts.append("<tr>" + "".join(
+            f'<td class="num">{html.escape(t)}</td>' if num else f"<td>{html.escape(t)}</td>"
+            for t, num in row) + "</tr>")
+    parts.append("</tbody></table></div>")
+    widths = [max([len(h)] + [len(r[i][0]) for r in rows]) for i, h in enumerate(heads)]
+    plain = "\n".join("  ".join(t.ljust(w) for t, w in zip(line, widths, strict=True))
+                      for line in [heads] + [[t for t, _ in r] for r in rows])
+    return Table("".join(parts), plain)

@@ -1,0 +1,44 @@
+"""rcmodel.figures.tables.show: the one table style of the book's pages."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from rcmodel.figures import tables
+from rcmodel.report import markdown
+
+
+def test_units_in_headers_words_for_booleans_precision_by_unit():
+    df = pd.DataFrame({"x_mm": [80.0, -100.0], "v_mean_m_s": [8.8812, 7.5], "at_edge": [True, False],
+                       "push_frequency_hz": [1.234, np.nan], "ratio": [0.123456, 12345.6],
+                       "v_max [m/s]": [8.9, 9.0], "label": ["a", "True"]})
+    t = tables.show(df)
+    html = t._repr_html_()
+    for head in ("x [mm]", "v mean [m/s]", "at edge", "push frequency [Hz]", "ratio", "v_max [m/s]"):
+        assert f"<th>{head}</th>" in html
+    cells = [line.split() for line in repr(t).splitlines()[1:]]
+    assert "80" in cells[0] and "-100" in cells[1]          # mm as integers, never 80.000
+    assert "8.88" in cells[0] and "yes" in cells[0] and "no" in cells[1]
+    assert "–" in cells[1]                                  # a missing value
+    assert "0.123" in cells[0] and "1.23e+04" in cells[1]   # three significant digits
+    assert "True" not in repr(t) and "False" not in repr(t)
+    assert 'class="rcmodel-table"' in html
+    assert 'class="rcmodel-table rcmodel-scroll"' in tables.show(df, scroll=True).html
+
+
+def test_text_is_escaped_and_kept():
+    t = tables.show(pd.DataFrame({"name": ["<b>x</b>"], "contact window [deg]": ["70–346"]}))
+    assert "&lt;b&gt;x&lt;/b&gt;" in t.html and "70–346" in t.html
+
+
+def test_wide_markdown_tables_are_split_with_the_first_column_repeated():
+    head = ["Athlete"] + [f"c{i}" for i in range(12)]
+    text = markdown.md_tables(head, [["Ann"] + [str(i) for i in range(12)]])
+    parts = text.split("\n\n")
+    assert len(parts) == 3
+    for part in parts:
+        first = part.splitlines()[0]
+        assert first.startswith("| Athlete |") and first.count("|") - 1 <= markdown.MAX_TABLE_COLUMNS
+    assert markdown.md_tables(head[:4], [["Ann", "1", "2", "3"]]) == markdown.md_table(
+        head[:4], [["Ann", "1", "2", "3"]])
