@@ -62,6 +62,7 @@ from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
 from rcmodel.model.push import stroke
+from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
 #: at least :data:`MIN_CYCLE_SAMPLES` per cycle (push and recovery).
@@ -417,6 +418,7 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
             "contact_arc_deg": float(n), "push_time_s": float(t_push),
             "recovery_time_s": float(t_rec), "push_frequency_hz": float(1 / (t_push + t_rec)),
             "relative_push_time": float(t_push / (t_push + t_rec)), "beta_deg": float(beta_deg),
+            "hand_speed_catch_m_s": float(stroke.hand_speed_m_s(c, v0)),
             "work_J": float(work)}
 
 
@@ -470,7 +472,12 @@ def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
                 "contact_arc_last_deg": float(last["contact_arc_deg"]),
                 "beta_deg_range": [float(pushes["beta_deg"].min()),
                                    float(pushes["beta_deg"].max())],
-                "torso_rule": rule, "model": "push"})
+                "torso_rule": rule, "model": "push",
+                # the rhythm of the last complete push (issue 23)
+                "push_time_s": float(last["push_time_s"]),
+                "recovery_time_s": float(last["recovery_time_s"]),
+                "hand_speed_catch_m_s": float(last["hand_speed_catch_m_s"]),
+                "catch_rule": CATCH_RULES[0]})
     return out
 
 
