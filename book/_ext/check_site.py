@@ -123,6 +123,7 @@ def _legend_entries(fig: dict) -> int:
     if layout.get("showlegend") is False:
         return 0
     shown = [t for t in fig.get("data") or [] if t.get("showlegend", True) is not False
+             and t.get("visible", True) is not False  # a slider's hidden steps: not listed
              and t.get("name") not in (None, "")
              and not (t.get("type") in ("heatmap", "contour", "surface", "histogram2d")
                       and t.get("showlegend") is None)]

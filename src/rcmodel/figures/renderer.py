@@ -50,6 +50,14 @@ def reset_figure_ids() -> None:
     _counter = itertools.count(1)
 
 
+#: The figures' toolbar (plotly.js draws it over the top right corner on hover): the four tools a
+#: reader of a static page uses, not eleven, so that it stays clear of a figure's title.
+MODEBAR_CONFIG = {"displaylogo": False,
+                  "modeBarButtonsToRemove": ["lasso2d", "select2d", "zoomIn2d", "zoomOut2d",
+                                             "autoScale2d", "toggleSpikelines",
+                                             "hoverClosestCartesian", "hoverCompareCartesian"]}
+
+
 class LeanHtmlRenderer(HtmlRenderer):
     """``text/html`` renderer: the figure div and its ``Plotly.newPlot`` call, nothing else.
 
@@ -62,7 +70,7 @@ class LeanHtmlRenderer(HtmlRenderer):
             connected=False,
             full_html=False,
             global_init=False,
-            config=config,
+            config=MODEBAR_CONFIG if config is None else config,
             auto_play=auto_play,
             animation_opts=animation_opts,
             include_plotlyjs=False,

@@ -73,7 +73,8 @@ def markdown_html(md: str) -> str:
 
 
 def _mm(pair) -> str:
-    return "–" if not pair or pair[0] is None else f"({pair[0]:.1f}, {pair[1]:.1f})"
+    """A position in whole millimetres (what a builder can set; the search steps are 2 mm)."""
+    return "–" if not pair or pair[0] is None else f"({pair[0]:.0f}, {pair[1]:.0f})"
 
 
 def _num(v, digits=3) -> str:

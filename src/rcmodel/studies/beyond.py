@@ -117,7 +117,7 @@ def texts(cycle: dict, pair: SprintPair, maps: SeatMaps) -> dict:
         "cyc_rec_ms": f"{s['recovery_time_s'] * 1e3:.0f}",
         "cyc_eff": f"{s['force_effectiveness']:.2f}",
         "paper_v": f"{cycle['v_paper_m_s']:.2f}",
-        "seat_shoulder": f"({cycle['shoulder_mm'][0]:g}, {cycle['shoulder_mm'][1]:g}) mm",
+        "seat_shoulder": f"({cycle['shoulder_mm'][0]:.0f}, {cycle['shoulder_mm'][1]:.0f}) mm",
         "sprint_pelvis": f"({pair.cycle.pelvis_mm[0]:.0f}, {pair.cycle.pelvis_mm[1]:.0f}) mm",
         "sprint_cyc_t": f"{cs.get('t_s', np.inf):.2f}", "sprint_paper_t": f"{ps.get('t_s', np.inf):.2f}",
         "sprint_cyc_pushes": f"{cs.get('cycles', 0)}", "sprint_paper_cycles": f"{ps.get('cycles', 0)}",
