@@ -24,6 +24,8 @@ JSON_COMMANDS = [
     ["sprint", "--json"],
     ["sprint", "--optimise", "--step-mm", "100", "50", "--json"],
     ["sprint", "--model", "push", "--json"],
+    ["seat", "--quick", "--json"],
+    ["seat", "--event", "sprint", "--quick", "--json"],
 ]
 CSV_COMMANDS = [
     ["kinematics", "--shoulder-mm", "80", "332", "--csv", "-"],

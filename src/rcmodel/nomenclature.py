@@ -156,6 +156,29 @@ NAMES: dict[str, tuple[str, str]] = {
     "active_constraints": ("list", "the physical limits that hold an optimum where it is"),
     "within_1pct_mm": ("mm", "the seats within 1 % of the best: {x: [lo, hi], y: [lo, hi]}"),
     "within_0p5pct_mm": ("mm", "the seats within 0.5 % of the best: {x: [lo, hi], y: [lo, hi]}"),
+    "posture": ("text", "the athlete's racing posture: kneeling or sitting"),
+    "held_by": ("map", "per coordinate (x, y, trunk): the constraint holding the seat, or interior"),
+    "trunk": ("text", "what holds the trunk angle of a seat answer (held_by)"),
+    "seat_surface_above_ground_mm": ("mm", "the seat surface's height above the ground"),
+    "axle_ahead_of_seat_back_mm": ("mm", "the rear axle ahead of the seat's back (builders' axle "
+                                         "position)"),
+    "thigh_deg": ("deg", "thigh angle to the horizontal, + with the knee above the hip"),
+    "drag_area_m2": ("m^2", "the drag area C_d A at the answer's trunk angle"),
+    "drag_posture": ("text", "the parameter set's rule for drag area against trunk angle"),
+    "seat_region": ("map", "the hip region the rules and the chair allow, and what bounds it"),
+    "x_bounds": ("list", "the constraints at the seat region's low and high X"),
+    "y_bounds": ("list", "the constraints at the seat region's low and high Y"),
+    "trunk_max_deg": ("deg", "highest trunk angle of the seat search (upright)"),
+    "estimated_fields": ("list", "athlete fields the posture took from anthropometric estimates"),
+    "evaluations": ("", "model evaluations a search made"),
+    "run_s": ("s", "wall time of a search"),
+    "seat_answer": ("map", "the posture seat search's answers of a report, per event"),
+    "checks": ("map", "an answer compared with what was measured"),
+    "measured_trunk_deg": ("deg", "measured trunk angle (Vanlandewijck et al. 2011, ergometer)"),
+    "inside_measured_range": ("bool", "the trunk angle lies inside the measured range"),
+    "trunk_minus_measured_deg": ("deg", "the answer's trunk angle minus the measured one"),
+    "note": ("text", "a caveat on a check"),
+    # seat_<model>_<event>_<field> columns of summary.csv: added below the table
     # ---- the sweep's summary.csv
     "seat_shoulder_x_mm": ("mm", "the athlete file's shoulder X"),
     "seat_shoulder_y_mm": ("mm", "the athlete file's shoulder Y"),
@@ -196,3 +219,26 @@ def meaning(name: str) -> str:
 def rows() -> list[dict]:
     """The table as rows (name, unit, meaning), sorted by name, for the book's page."""
     return [{"name": k, "unit": u, "meaning": m} for k, (u, m) in sorted(NAMES.items())]
+
+
+def _seat_columns() -> dict[str, tuple[str, str]]:
+    """The squad table's seat-answer columns (rcmodel.report.tables.seat_columns), one entry each."""
+    meaning = {"hip_x_mm": ("mm", "hip X from the rear axle (forward)"),
+               "hip_y_mm": ("mm", "hip Y from the rear axle (up)"),
+               "trunk_deg": ("deg", "trunk angle to the horizontal"),
+               "value": ("", "v_mean [m/s] (long) or 100 m time [s] (sprint)"),
+               "constraints": ("text", "the active constraints, space-separated"),
+               "x_1pct_lo_mm": ("mm", "lowest hip X within 1 % of the best"),
+               "x_1pct_hi_mm": ("mm", "highest hip X within 1 % of the best"),
+               "y_1pct_lo_mm": ("mm", "lowest hip Y within 1 % of the best"),
+               "y_1pct_hi_mm": ("mm", "highest hip Y within 1 % of the best")}
+    out = {}
+    for model, events in (("paper", ("long", "sprint")), ("push", ("long", "sprint"))):
+        for event in events:
+            for f, (unit, text) in meaning.items():
+                out[f"seat_{model}_{event}_{f}"] = (unit, f"posture seat answer, {model} model, {event}: "
+                                                          f"{text}")
+    return out
+
+
+NAMES.update(_seat_columns())

@@ -161,8 +161,7 @@ def search(setup, objective, *, maximise: bool, steps_mm=(10.0, 2.0),
                        shoulder_mm=(1000 * float(sx), 1000 * float(sy)), value=best[3],
                        maximise=maximise, active_constraints=tuple(dict.fromkeys(active)),
                        held_by=held, within_mm=within,
-                       bounds={**bounds.to_dict(), "estimated": list(body.estimated),
-                               "posture": body.posture},
+                       bounds=bounds.to_dict(),
                        map_x_mm=xs, map_y_mm=ys, map_values=map_vals, map_trunk_deg=map_beta,
                        evaluations=ev.calls)
 

@@ -223,8 +223,64 @@ def _push_section(result: dict) -> str:
     return text
 
 
+def _seat_answers(result: dict) -> list[tuple[str, str, dict]]:
+    """(family label, event, answer) of every posture seat answer a result holds."""
+    out = []
+    for label, answers in (("paper", result.get("seat_answer")),
+                           ("push-recovery", (result.get("push") or {}).get("seat_answer"))):
+        for event, a in (answers or {}).items():
+            out.append((label, event, a))
+    return out
+
+
+def _span_mm(pair) -> str:
+    return "–" if not pair or pair[0] is None else f"{pair[0]:.0f} to {pair[1]:.0f}"
+
+
+def _seat_answer_section(result: dict) -> str:
+    """Where to sit: the posture seat search's answers (issue 24), leading the report."""
+    answers = _seat_answers(result)
+    if not answers:
+        return "_No seat answer in this result._"
+    rows = []
+    for label, event, a in answers:
+        value = (f"{_num(a.get('v_mean_m_s'))} m/s" if event == "long"
+                 else f"{_num(a.get('t_100m_s'), 2)} s (100 m)")
+        rows.append([f"{label}, {event}", _mm(a["seat_mm"]), f"{a['trunk_deg']:.1f}", _mm(a["shoulder_mm"]),
+                     value, md_text(", ".join(a["active_constraints"]) or "interior"),
+                     _span_mm(a["within_1pct_mm"]["x"]), _span_mm(a["within_1pct_mm"]["y"]),
+                     f"{a['seat_surface_above_ground_mm']:.0f}"])
+    head = ["model, event", "hip X, Y from the rear axle [mm]", "trunk [deg]", "shoulder X, Y [mm]",
+            "speed or time", "held by", "hip X within 1 % [mm]", "hip Y within 1 % [mm]",
+            "seat above ground [mm]"]
+    a = answers[0][2]
+    est = a.get("estimated_fields") or []
+    checks = [f"{lab}, {ev}: {x['checks']['trunk_minus_measured_deg']:+.1f} deg"
+              for lab, ev, x in answers if "checks" in x]
+    text = (f"Posture: **{md_text(a['posture'])}**. The hip is what a builder sets (X forward, Y up "
+            "from the rear axle); the trunk angle is the one the athlete takes between the trunk lying "
+            "on the thighs and upright; the search region comes from World Para Athletics' rules "
+            "(seat at most 0.50 m above the ground), the cage and the builders' axle range, not from "
+            "a box (`rcmodel seat --event long|sprint --model paper|push`).\n\n")
+    text += md_table(head, rows)
+    if est:
+        text += ("\n\nEstimated from stature, mass and sex (not in the athlete file): "
+                 + md_text(", ".join(est)) + ". Measure them to sharpen the answer.")
+    if checks:
+        text += ("\n\nTrunk angle against the 48.2 deg measured in ergometer sprints (seated, thighs "
+                 "horizontal; Vanlandewijck et al. 2011): " + md_text("; ".join(checks)) + ". No measured "
+                 "racing seat position, shoulder position or lowest racing trunk angle was found, so "
+                 "the hip position itself cannot be checked yet.")
+    if any(lab == "push-recovery" for lab, _, _ in answers) and not any(
+            lab == "push-recovery" and ev == "sprint" for lab, ev, _ in answers):
+        text += ("\n\nThe push-recovery model's sprint seat is not searched in a report (tens of "
+                 "seconds to minutes per athlete): `rcmodel seat --event sprint --model push`.")
+    return text
+
+
 SECTIONS = {"run": _run_section, "athlete": _athlete_section, "long": _long_section,
-            "sprint": _sprint_section, "wheelie": _wheelie_section, "push": _push_section}
+            "sprint": _sprint_section, "wheelie": _wheelie_section, "push": _push_section,
+            "seat_answer": _seat_answer_section}
 
 
 def report_markdown(result: dict, section: str) -> str:
@@ -249,6 +305,15 @@ def _fmt(v, digits=2) -> str:
 
 def _pair(r: dict, x: str, y: str) -> str:
     return f"{r[x]:.0f}, {r[y]:.0f}" if r.get(x) is not None else "–"
+
+
+def _seat_cell(r: dict, model: str, event: str) -> str:
+    p = f"seat_{model}_{event}_"
+    if r.get(p + "hip_x_mm") is None:
+        return "–"
+    digits = 3 if event == "long" else 2
+    return md_text(f"({r[p + 'hip_x_mm']:.0f}, {r[p + 'hip_y_mm']:.0f}), {r[p + 'trunk_deg']:.0f} deg, "
+                   f"{r[p + 'value']:.{digits}f}; {r[p + 'constraints']}")
 
 
 def index_md(rows: list[dict], failures: list[str], params_name: str, grids: list[str]) -> str:
@@ -281,8 +346,17 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
             "largest cycle-mean acceleration at the best pelvis (negative: the front wheel lifts).",
             "",
         ]
-    head = ["Athlete", "v_max, seat shoulder [m/s]", "best shoulder X, Y [mm]",
-            "v_max, best shoulder [m/s]"]
+    seat_cols = [(m, e) for m, e in (("paper", "long"), ("paper", "sprint"), ("push", "long"))
+                 if any(r.get(f"seat_{m}_{e}_hip_x_mm") is not None for r in rows)]
+    if seat_cols:
+        lines += [
+            "Where to sit (the posture seat search, `rcmodel seat`): the hip X, Y [mm] from the rear "
+            "axle that a builder sets, the trunk angle, the speed (long) or 100 m time (sprint), and "
+            "the constraints that hold the seat there; the 1 % region is in `summary.csv`.",
+            "",
+        ]
+    head = ["Athlete", *(f"seat, {m} {e}" for m, e in seat_cols),
+            "v_max, seat shoulder [m/s]", "best shoulder X, Y [mm]", "v_max, best shoulder [m/s]"]
     if has_sprint:
         head += ["100 m, seat pelvis [s]", "best pelvis X, Y [mm]", "100 m, best pelvis [s]",
                  "wheelie margin [m/s²]"]
@@ -294,6 +368,7 @@ def index_md(rows: list[dict], failures: list[str], params_name: str, grids: lis
     for r in rows:
         name = md_text(r.get("athlete") or r.get("file") or "", 120)
         cells = [f"[{name}]({r['report']})" if r.get("report") else name,
+                 *(_seat_cell(r, m, e) for m, e in seat_cols),
                  _fmt(r.get("seat_v_max_m_s")), _pair(r, "best_shoulder_x_mm", "best_shoulder_y_mm"),
                  _fmt(r.get("best_v_max_m_s"))]
         if has_sprint:

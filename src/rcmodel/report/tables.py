@@ -7,8 +7,20 @@ import io
 
 from rcmodel.io import canonical
 
+#: The posture seat answer's columns per family and event (``seat_<model>_<event>_...``), leading
+#: the squad table: hip X, Y from the rear axle, trunk angle, speed or time, the constraints that
+#: hold it, and the 1 % region per axis (lowest and highest hip X and Y).
+SEAT_FIELDS = ("hip_x_mm", "hip_y_mm", "trunk_deg", "value", "constraints", "x_1pct_lo_mm",
+               "x_1pct_hi_mm", "y_1pct_lo_mm", "y_1pct_hi_mm")
+
+
+def seat_columns(model: str, events=("long", "sprint")) -> list[str]:
+    """The seat answer's summary columns of one family."""
+    return [f"seat_{model}_{event}_{f}" for event in events for f in SEAT_FIELDS]
+
+
 #: Columns of ``summary.csv`` (units in the names); the sprint columns follow when a result has them.
-SUMMARY_COLUMNS = ["athlete", "file", "report", "status", "params",
+SUMMARY_COLUMNS = ["athlete", "file", "report", "status", "params", *seat_columns("paper"),
                    "seat_shoulder_x_mm", "seat_shoulder_y_mm", "seat_v_max_m_s",
                    "best_shoulder_x_mm", "best_shoulder_y_mm", "best_v_max_m_s"]
 SPRINT_SUMMARY_COLUMNS = ["seat_pelvis_x_mm", "seat_pelvis_y_mm", "seat_t_100m_s",
@@ -16,7 +28,7 @@ SPRINT_SUMMARY_COLUMNS = ["seat_pelvis_x_mm", "seat_pelvis_y_mm", "seat_t_100m_s
                           "best_sprint_v_max_m_s", "best_pelvis_at_edge", "wheelie_margin_m_s2",
                           "wheelie_lifts"]
 #: Push-recovery model columns (``rcmodel sweep --model push|both``), after the paper's.
-PUSH_SUMMARY_COLUMNS = ["push_seat_v_mean_m_s", "push_seat_frequency_hz",
+PUSH_SUMMARY_COLUMNS = [*seat_columns("push", ("long",)), "push_seat_v_mean_m_s", "push_seat_frequency_hz",
                          "push_best_shoulder_x_mm", "push_best_shoulder_y_mm",
                          "push_best_v_mean_m_s", "push_best_at_edge", "push_seat_t_100m_s"]
 
@@ -43,9 +55,26 @@ def summary_row(result: dict) -> dict:
             "best_v_max_m_s": long["best"]["v_max_m_s"],
         })
         row.update(_sprint_columns(result["sprint"]))
+        row.update(_seat_answer_columns("paper", result.get("seat_answer") or {}))
     if "push" in result:
         row.update(_push_columns(result["push"]))
+        row.update(_seat_answer_columns("push", result["push"].get("seat_answer") or {}))
     return canonical(row)
+
+
+def _seat_answer_columns(model: str, answers: dict) -> dict:
+    out = {}
+    for event, a in answers.items():
+        key = "v_mean_m_s" if event == "long" else "t_100m_s"
+        p = f"seat_{model}_{event}_"
+        out.update({p + "hip_x_mm": a["seat_mm"][0], p + "hip_y_mm": a["seat_mm"][1],
+                    p + "trunk_deg": a["trunk_deg"], p + "value": a[key],
+                    p + "constraints": " ".join(a["active_constraints"]),
+                    p + "x_1pct_lo_mm": a["within_1pct_mm"]["x"][0],
+                    p + "x_1pct_hi_mm": a["within_1pct_mm"]["x"][1],
+                    p + "y_1pct_lo_mm": a["within_1pct_mm"]["y"][0],
+                    p + "y_1pct_hi_mm": a["within_1pct_mm"]["y"][1]})
+    return out
 
 
 def _push_columns(cyc: dict) -> dict:

@@ -21,6 +21,7 @@ from rcmodel.model.paper import longdist, sprint
 from rcmodel.model.push import cruise
 from rcmodel.model.push import seat as push_seat
 from rcmodel.model.push import sprint as push_sprint
+from rcmodel.studies import seat_answer
 
 #: Long-distance search: the paper's grids (:data:`rcmodel.model.search.PAPER_GRIDS`) and a
 #: continuous refinement; ``quick`` is a coarser preview than ``search.QUICK_GRIDS`` (50 mm then
@@ -93,9 +94,26 @@ def paper_result(setup: Setup, params: Params, *, quick: bool = False) -> dict:
     opt = longdist.optimise(setup, params, steps_mm=steps, refine=not quick)
     bx, by = (v / 1000.0 for v in opt.refined["shoulder_mm"])
     best = longdist.at_shoulder(setup, params, bx, by)
-    return {"long": {"seat": seat, "best": best,
+    return {"seat_answer": seat_answers(setup, params, "paper", quick=quick),
+            "long": {"seat": seat, "best": best,
                      "optimum": {"coarse": opt.coarse, "fine": opt.fine, "refined": opt.refined}},
             "sprint": sprint_result(setup, params, quick=quick)}
+
+
+#: Events of the posture seat search a report runs per family: the push family's sprint search
+#: integrates every push (tens of seconds to minutes per athlete, issue 24), so reports leave it to
+#: ``rcmodel seat --event sprint --model push``.
+REPORT_SEAT_EVENTS = {"paper": ("long", "sprint"), "push": ("long",)}
+
+
+def seat_answers(setup: Setup, params: Params, model: str, *, quick: bool = False) -> dict:
+    """Where this athlete should sit (:func:`rcmodel.studies.seat_answer.answer`), per event of
+    :data:`REPORT_SEAT_EVENTS`, with the checks against measured trunk angles."""
+    out = {}
+    for event in REPORT_SEAT_EVENTS[model]:
+        ans = seat_answer.answer(setup, params, event, model, quick=quick, timed=False)
+        out[event] = {**ans, "checks": seat_answer.checks(ans)}
+    return out
 
 
 def push_result(setup: Setup, params: Params, *, quick: bool = False,
@@ -115,7 +133,7 @@ def push_result(setup: Setup, params: Params, *, quick: bool = False,
     """
     steps = PUSH_STEPS_MM[bool(quick)]
     sx, sy = (v / 1000.0 for v in setup.seat.shoulder_mm)
-    opt = push_seat.optimise(setup, params, steps_mm=steps, refine=not quick)
+    opt = push_seat.optimise(setup, params, steps_mm=steps, refine=not quick).to_dict()
     bx, by = (v / 1000.0 for v in opt["shoulder_mm"])
     px, py = (v / 1000.0 for v in setup.seat.pelvis_mm)
     race = push_sprint.simulate(setup, params, px, py).to_dict()
@@ -127,6 +145,7 @@ def push_result(setup: Setup, params: Params, *, quick: bool = False,
                  **cruise.cruise(setup, params, bx, by).at()},
         "sprint": race if "error" in race else {k: race[k] for k in PUSH_SPRINT_KEYS},
         "sprint_optimised": False,
+        "seat_answer": seat_answers(setup, params, "push", quick=quick),
     }
     if paper is not None:
         v, best_mm = paper["seat"].get("v_max_m_s"), paper["best"].get("shoulder_mm")

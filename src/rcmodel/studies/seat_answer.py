@@ -76,9 +76,10 @@ def objective(setup, params, event: str, model: str):
 
 
 def answer(setup, params, event: str = "long", model: str = "paper", *, quick: bool = False,
-           with_map: bool = False) -> dict:
+           with_map: bool = False, timed: bool = True) -> dict:
     """The seat for one athlete, event and model family, JSON-ready (the ``rcmodel seat`` contract);
-    ``with_map`` adds the search's map (per hip, the best over the trunk) for the figures."""
+    ``with_map`` adds the search's map (per hip, the best over the trunk) for the figures; ``timed``
+    adds the search's wall time ``run_s`` (off in result files, which must not change run to run)."""
     if event not in EVENTS:
         raise InputError(f"--event {event!r}: allowed {', '.join(EVENTS)}")
     if model not in MODELS:
@@ -111,8 +112,9 @@ def answer(setup, params, event: str = "long", model: str = "paper", *, quick: b
         "axle_ahead_of_seat_back_mm": round(1000 * body.hip_ahead_of_back_m - opt.seat_mm[0], 1),
         "thigh_deg": round(thigh, 2),
         "drag_area_m2": round(float(cda), 4), "drag_posture": params.drag_posture,
-        "region_mm": opt.bounds, "estimated_fields": list(body.estimated),
-        "grid_steps_mm": list(steps), "evaluations": opt.evaluations, "run_s": round(run_s, 2),
+        "seat_region": opt.bounds, "estimated_fields": list(body.estimated),
+        "steps_mm": list(steps), "evaluations": opt.evaluations,
+        **({"run_s": round(run_s, 2)} if timed else {}),
         **({"map": {"x_mm": opt.map_x_mm.tolist(), "y_mm": opt.map_y_mm.tolist(),
                     "value": np.where(np.isfinite(opt.map_values), opt.map_values, np.nan).tolist(),
                     "trunk_deg": opt.map_trunk_deg.tolist()}} if with_map else {}),
