@@ -73,3 +73,19 @@ def test_long_legends_fail_unless_grouped_under_one_entry(cs):
     listed = go.Figure([go.Scatter(x=[i], y=[i], name=f"record {i}", legendgroup="races")
                         for i in range(9)])
     assert cs.figure_problems("s.html", json.loads(listed.to_json()))
+
+
+def test_site_and_download_budgets(cs, tmp_path):
+    site = tmp_path / "html"
+    (site / "_static").mkdir(parents=True)
+    (site / "_static" / "plotly.min.js").write_text("x")
+    (site / "_static" / "mathjax").mkdir()
+    (site / "_static" / "mathjax" / "tex-mml-chtml.js").write_text("x")
+    (site / "index.html").write_text(_page("<p>ok</p>"))
+    assert cs.check(site) == []
+    (site / "_sources").mkdir()
+    (site / "_sources" / "report.ipynb").write_bytes(b"{}" + b" " * cs.MAX_DOWNLOAD_BYTES)
+    problems = cs.check(site)
+    assert any("report.ipynb" in p and "download" in p for p in problems)
+    (site / "_static" / "big.bin").write_bytes(b"\0" * cs.MAX_SITE_BYTES)
+    assert any("budget; largest: _static/big.bin" in p for p in cs.check(site))

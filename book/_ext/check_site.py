@@ -11,7 +11,8 @@ Checks:
   ``_build/html/_sources``) holds an ``application/vnd.plotly.v1+json`` output contains a
   ``plotly-graph-div``: ``mystnb.unknown_mime_type`` is suppressed in ``_config.yml``, so a figure
   that myst-nb skipped would otherwise vanish silently;
-* every HTML page is at most 1.5 MB;
+* every HTML page is at most 1.5 MB, every notebook offered for download (``_sources``) too, and
+  the whole site at most 20 MB;
 * no ``<script src="...">`` points off-site, except the hosts in ``SCRIPT_HOST_ALLOWLIST``;
 * ``_static/plotly.min.js`` and the offline MathJax entry point exist;
 * the rendered prose (code blocks left out) holds no raw MyST role (``{glue:text}`name```, a
@@ -37,6 +38,10 @@ from urllib.parse import urlparse
 
 PLOTLY_MIME = "application/vnd.plotly.v1+json"
 MAX_PAGE_BYTES = 1_500_000
+#: The whole site (what a reader downloads to read it offline) and each notebook it offers for
+#: download (``_sources``: an athlete report carries no plotly.js, the site loads it once).
+MAX_SITE_BYTES = 20_000_000
+MAX_DOWNLOAD_BYTES = 1_500_000
 #: Off-site hosts a ``<script src>`` may point to. Empty: the site is fully offline.
 SCRIPT_HOST_ALLOWLIST: frozenset[str] = frozenset()
 REQUIRED_STATIC = ("plotly.min.js", "mathjax/tex-mml-chtml.js")
@@ -207,6 +212,18 @@ def check(html_dir: Path) -> list[str]:
     for name in REQUIRED_STATIC:
         if not (static / name).is_file():
             problems.append(f"{static / name}: missing (the rcmodel_book extension did not run?)")
+
+    files = [p for p in html_dir.rglob("*") if p.is_file()]
+    total = sum(p.stat().st_size for p in files)
+    if total > MAX_SITE_BYTES:
+        biggest = sorted(files, key=lambda p: p.stat().st_size, reverse=True)[:3]
+        problems.append(f"{html_dir}: {total / 1e6:.1f} MB, above the {MAX_SITE_BYTES / 1e6:g} MB "
+                        "budget; largest: " + ", ".join(
+                            f"{p.relative_to(html_dir)} ({p.stat().st_size / 1e6:.1f} MB)" for p in biggest))
+    for nb in sorted((html_dir / "_sources").rglob("*.ipynb")) if (html_dir / "_sources").is_dir() else []:
+        if nb.stat().st_size > MAX_DOWNLOAD_BYTES:
+            problems.append(f"{nb.relative_to(html_dir)}: {nb.stat().st_size / 1e6:.2f} MB, above the "
+                            f"{MAX_DOWNLOAD_BYTES / 1e6} MB budget of a download (plotly.js inside?)")
 
     pages = sorted(p for p in html_dir.rglob("*.html") if "_static" not in p.parts
                    and "_sources" not in p.parts)

@@ -1,7 +1,7 @@
 """Local Sphinx extension of the rcmodel book: a site that works with no network.
 
 Registered in ``_config.yml`` under ``sphinx: local_extensions: {rcmodel_book: book/_ext}``.
-It does five things:
+It does six things:
 
 1. **plotly.js, once per site.** On ``builder-inited`` it writes ``plotly.offline.get_plotlyjs()``
    (the copy bundled in the installed plotly wheel, so JS and Python versions match) to
@@ -25,6 +25,9 @@ It does five things:
    button: their notebooks are not in the repository, so Binder would open a missing file.
 5. **Version and commit in the footer.** ``rcmodel <version>, commit <hash>`` (with "local
    changes" when the working tree differs from it), from ``git`` or ``$GITHUB_SHA``.
+6. **A light site.** After the build, the files of :data:`UNUSED_STATIC` (source maps, the
+   theme's translation catalogues) are removed from ``_static``; ``check_site.py`` holds the site
+   to its size budget.
 
 It also registers the pybtex style ``paperorder`` (``book/references.md``): ``unsrt`` formatting,
 entries sorted by their ``paperorder`` field, so that the paper's references keep its numbering.
@@ -218,6 +221,23 @@ def _on_launch_buttons(app: Sphinx, pagename, templatename, context, doctree) ->
         group["buttons"] = group.get("buttons", []) + extra
 
 
+#: Files the themes copy into ``_static`` that no page loads: source maps (a browser fetches one
+#: only with its developer tools open) and the book theme's translation catalogues (read at build
+#: time). About 4 MB of the site.
+UNUSED_STATIC = ("**/*.map", "locales/**/*.po", "locales/**/*.mo")
+
+
+def _on_build_finished(app: Sphinx, exception) -> None:
+    """Drop :data:`UNUSED_STATIC` from the built site (point 6 of the module docstring)."""
+    if exception is not None or app.builder.format != "html":
+        return
+    static = Path(app.outdir) / "_static"
+    for pattern in UNUSED_STATIC:
+        for path in static.glob(pattern):
+            if path.is_file():
+                path.unlink()
+
+
 def setup(app: Sphinx) -> dict:
     register_plugin("pybtex.style.sorting", "paperorder", PaperOrderSorting)
     register_plugin("pybtex.style.formatting", "paperorder", PaperOrderStyle)
@@ -225,4 +245,5 @@ def setup(app: Sphinx) -> dict:
     app.connect("builder-inited", _on_builder_inited)
     app.connect("html-page-context", _on_html_page_context)
     app.connect("html-page-context", _on_launch_buttons, priority=600)
+    app.connect("build-finished", _on_build_finished)
     return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True}

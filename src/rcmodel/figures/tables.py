@@ -29,6 +29,8 @@ UNITS: tuple[tuple[str, str, int], ...] = (
     ("_hz", "Hz", 2), ("_ms", "ms", 0), ("_s", "s", 2), ("_J", "J", 1), ("_N", "N", 0),
     ("_W", "W", 0), ("_kg", "kg", 1), ("_m2", "m²", 3), ("_m", "m", 2), ("_pct", "%", 1),
 )
+#: Decimals of units written out in a header that :data:`UNITS` spells otherwise.
+_WRITTEN = {"deg": 0, "m/s^2": 2, "-": None, "%": 1}
 #: Significant digits of a number whose column has no unit.
 PLAIN_DIGITS = 3
 MISSING = "–"
@@ -44,8 +46,9 @@ _STYLE = ("<style>.rcmodel-table{max-width:100%;margin:0.5em 0 1em}.rcmodel-scro
 def header(name) -> tuple[str, int | None]:
     """``(header text, decimals)`` of a column: its unit from the suffix, if it has one."""
     text = str(name)
-    if "[" in text:
-        return text, None
+    if text.endswith("]") and "[" in text:  # "v_max [m/s]": the unit is written out already
+        unit = text[text.rindex("[") + 1:-1]
+        return text, next((d for _, u, d in UNITS if u == unit), _WRITTEN.get(unit))
     for suffix, unit, decimals in UNITS:
         if text.endswith(suffix) and len(text) > len(suffix):
             return f"{text[: -len(suffix)].replace('_', ' ')} [{unit}]", decimals
