@@ -166,3 +166,21 @@ def squad(paths, params, *, quick: bool = True, events=EVENTS, models=MODELS) ->
 
 def _rounded(region: dict) -> dict:
     return {k: [None if v is None else round(v, 1) for v in pair] for k, pair in region.items()}
+
+
+def table(rows: list[dict]):
+    """The squad rows of :func:`squad` as the seat page's table (a DataFrame, units in the headers)."""
+    import pandas as pd
+
+    def span(pair):
+        return "–" if pair[0] is None else f"{pair[0]:.0f} to {pair[1]:.0f}"
+
+    return pd.DataFrame([{
+        "athlete": r["athlete"], "posture": r["posture"], "event": r["event"], "model": r["model"],
+        "hip X, Y [mm]": f"{r['hip_x_mm']:.0f}, {r['hip_y_mm']:.0f}",
+        "trunk [deg]": round(r["trunk_deg"], 1),
+        "shoulder X, Y [mm]": f"{r['shoulder_x_mm']:.0f}, {r['shoulder_y_mm']:.0f}",
+        "v_mean [m/s] or 100 m [s]": round(r["value"], 3 if r["unit"] == "v_mean_m_s" else 2),
+        "held by": r["active_constraints"], "hip X within 1 % [mm]": span(r["x_1pct_mm"]),
+        "hip Y within 1 % [mm]": span(r["y_1pct_mm"]), "seat above ground [mm]": round(r["seat_surface_mm"]),
+        "trunk - 48.2 deg": r["trunk_vs_48deg"]} for r in rows])
