@@ -236,6 +236,31 @@ def test_long_screen_runs_on_a_small_grid(monkeypatch):
                                                                  abs=1e-3), key
 
 
+@pytest.mark.slow
+def test_calibrate_search_runs_every_stage(monkeypatch, tmp_path, capsys):
+    """``rcmodel calibrate --search --search-top 1`` end to end on the literature reading only
+    (every stage used the shadowed module), written to a tmp folder, not the repo's files."""
+    literature = combined.long_combinations(0)
+    monkeypatch.setattr(combined, "long_combinations", lambda max_changes: literature)
+    # the fit stops at its first point (each target, the quick sprint optimum too, computed once)
+    monkeypatch.setattr(combined, "STOP_WITHIN", 1e9)
+    write = combined.write
+    paths = (tmp_path / "combined_search.json", tmp_path / "paper-like.yaml")
+    monkeypatch.setattr(combined, "write", lambda record: write(record, *paths))
+    out = _run(capsys, "calibrate", "--search", "--search-top", "1", "--json")
+    assert out["written"] == [p.name for p in paths]
+    record = json.loads(paths[0].read_text(encoding="utf-8"))
+    assert len(record["long_screen"]) == 2                   # one combination, two alpha labels
+    # each long-distance row (both alpha labels) with every sprint torso and start rule
+    assert len(record["sprint_screen"]) == 2 * len(list(combined.sprint_combinations({})))
+    best = record["final"][0]
+    assert out["best"] == best["label"] and out["score"] == best["score"] == len(best["hits"])
+    assert sorted(best["hits"]) == sorted(k for k, v in combined.score(best["numbers"]).items() if v)
+    written = Params.load(paths[1])
+    assert written.name == "paper-like"
+    assert written.provenance["score"].startswith(f"{best['score']} of 11")
+
+
 def test_search_rejects_options_it_does_not_use(capsys):
     assert cli.main(["calibrate", "--search", "--variant", "push sign rule"]) == 2
     assert "--variant" in capsys.readouterr().err
