@@ -5,8 +5,10 @@ import dataclasses
 import pytest
 import yaml
 
+from _athlete import BODY, athlete_yaml
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
+from rcmodel.inputs import origins
 from rcmodel.inputs.config import DEFAULT_ATHLETE, Params, Setup
 
 
@@ -30,12 +32,89 @@ def test_round_trip_through_yaml(tmp_path):
     assert Setup.from_yaml(p) == s
 
 
-def test_defaults_fill_missing_sections(tmp_path):
+def test_defaults_fill_missing_sections_and_are_named(tmp_path):
     p = tmp_path / "a.yaml"
-    p.write_text("name: Minimal\n", encoding="utf-8")
+    p.write_text(athlete_yaml("Minimal"), encoding="utf-8")
     s = Setup.from_yaml(p)
-    assert s.athlete == type(s.athlete)()
+    assert s.athlete == type(s.athlete)() and s.chair == type(s.chair)()
     assert s.name == "Minimal"
+    assert s.origins["athlete.arm_length_mm"] == "file" and s.origins["chair.mass_kg"] == "default"
+    note = origins.defaults_note(s)
+    assert "chair.mass_kg = 9" in note and "seat.shoulder_mm = [80, 332]" in note
+    assert "athlete.arm_length_mm" not in note and "strength_table" not in note
+    assert origins.defaults_note(Setup.from_yaml()) is None   # the paper's file gives everything
+
+
+def test_a_file_with_only_a_name_is_refused(tmp_path):
+    """The issue: 'name:' alone used to run as the paper's author (v_max 7.841 m/s)."""
+    p = tmp_path / "a.yaml"
+    p.write_text("name: New athlete\nathlete: {body_mass_kg: 55}\n", encoding="utf-8")
+    with pytest.raises(InputError) as err:
+        Setup.from_yaml(p)
+    msg = str(err.value)
+    assert "arm_length_mm, forearm_length_mm, torso_length_mm, height_m missing" in msg
+    assert "body_mass_kg" not in msg.split("missing")[0] and "rcmodel athlete new" in msg
+
+
+def test_estimate_fills_lengths_from_de_leva(tmp_path):
+    """arm = 281.7 / 1741 x h (de Leva 1996 Table 1, female: 275.1 / 1735; forearm + half hand)."""
+    p = tmp_path / "a.yaml"
+    p.write_text("name: e\nathlete: {arm_length_mm: estimate, forearm_length_mm: estimate, "
+                 "torso_length_mm: 520, body_mass_kg: 55, height_m: 1.68, sex: f}\n", encoding="utf-8")
+    s = Setup.from_yaml(p)
+    assert s.athlete.sex == "female"
+    assert s.athlete.arm_length_mm == pytest.approx(275.1 / 1735 * 1680, abs=0.06)
+    assert s.athlete.forearm_length_mm == pytest.approx((264.3 + 78.0 / 2) / 1735 * 1680, abs=0.06)
+    assert s.athlete.torso_length_mm == 520
+    assert s.origins["athlete.arm_length_mm"].startswith("estimate: de Leva 1996")
+    assert s.origins["athlete.torso_length_mm"] == "file"
+
+
+ESTIMATE_ERRORS = {
+    "no sex": ("arm_length_mm: estimate, forearm_length_mm: 300, torso_length_mm: 550, "
+               "body_mass_kg: 60, height_m: 1.75", ["athlete.arm_length_mm' = estimate",
+                                                   "missing: athlete.sex"]),
+    "mass": ("arm_length_mm: 250, forearm_length_mm: 300, torso_length_mm: 550, "
+             "body_mass_kg: estimate, height_m: 1.75, sex: m", ["athlete.body_mass_kg' = estimate",
+                                                               "give the value"]),
+    "bad sex": (BODY + ", sex: x", ["athlete.sex' = 'x'", "allowed male, m, female, f"]),
+    "bad class": (BODY + ", classification: T99", ["classification' = 'T99'", "T54"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(ESTIMATE_ERRORS))
+def test_estimate_errors_are_one_line(case, tmp_path):
+    body, needles = ESTIMATE_ERRORS[case]
+    p = tmp_path / "a.yaml"
+    p.write_text(f"name: a\nathlete: {{{body}}}\n", encoding="utf-8")
+    with pytest.raises(InputError) as err:
+        Setup.from_yaml(p)
+    assert all(n in str(err.value) for n in needles), str(err.value)
+
+
+@pytest.mark.parametrize("seat", ["shoulder_mm: [0.06, 0.33]", "pelvis_mm: [0.1, 0.05]",
+                                  "shoulder_mm: [80, 0.332]"])
+def test_a_seat_in_metres_is_refused(seat, tmp_path):
+    """The issue: shoulder_mm [0.06, 0.33] ran and answered 4.56 m/s."""
+    p = tmp_path / "a.yaml"
+    p.write_text(athlete_yaml() + f"seat: {{{seat}}}\n", encoding="utf-8")
+    with pytest.raises(InputError, match="a value below 1 looks like metres"):
+        Setup.from_yaml(p)
+
+
+def test_a_seat_at_zero_is_a_position(tmp_path):
+    p = tmp_path / "a.yaml"
+    p.write_text(athlete_yaml() + "seat: {pelvis_mm: [0, 50], shoulder_mm: [-20, 300]}\n",
+                 encoding="utf-8")
+    assert Setup.from_yaml(p).seat.pelvis_mm == (0, 50)
+
+
+def test_overrides_and_grid_points_are_not_defaults(tmp_path):
+    p = tmp_path / "a.yaml"
+    p.write_text(athlete_yaml(), encoding="utf-8")
+    s = Params.load("calibrated").apply(Setup.from_yaml(p))
+    assert s.origins["environment.drag_area_m2"] == "set: parameter set calibrated"
+    assert "drag_area_m2" not in origins.defaults_note(s)
 
 
 def test_setups_are_frozen():

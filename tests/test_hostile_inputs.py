@@ -16,6 +16,7 @@ import sys
 
 import pytest
 
+from _athlete import athlete_yaml
 from rcmodel import io
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
@@ -324,7 +325,7 @@ TABLES = {
 def test_bad_strength_table(case, files, capsys):
     text, needles = TABLES[case]
     table = files("torques.csv", text)
-    p = files("athlete.yaml", "name: a\nathlete: {strength_table: torques.csv}\n")
+    p = files("athlete.yaml", athlete_yaml(extra="strength_table: torques.csv"))
     line = assert_one_line(*run([*CYCLE, "--athlete", str(p)], capsys), needles)
     assert str(table) in line
 
@@ -368,7 +369,7 @@ def test_path_that_is_not_a_file(option, kind, tmp_path, files, capsys):
     if option == "table":
         if kind == "nul":
             path = "a\\0b.csv"  # the YAML escape of a NUL byte
-        p = files("athlete.yaml", f'name: a\nathlete: {{strength_table: "{path}"}}\n')
+        p = files("athlete.yaml", athlete_yaml(extra=f'strength_table: "{path}"'))
         argv = [*CYCLE, "--athlete", str(p)]
     else:
         argv = [*CYCLE, option, path]
@@ -382,7 +383,7 @@ def test_path_that_is_not_a_file(option, kind, tmp_path, files, capsys):
 def test_blocking_paths_do_not_hang(kind, where, tmp_path, files):
     path = _special(kind, tmp_path)
     if where == "table":
-        athlete = files("athlete.yaml", f'name: a\nathlete: {{strength_table: "{path}"}}\n')
+        athlete = files("athlete.yaml", athlete_yaml(extra=f'strength_table: "{path}"'))
         argv = [*CYCLE, "--athlete", str(athlete)]
     else:
         argv = [*CYCLE, "--athlete", path]
@@ -480,7 +481,8 @@ def test_bad_number_option(case, capsys):
 
 # the readings the issue found silently wrong, checked for the right answer
 def test_yaml_1_2_numbers_are_read_right(files):
-    p = files("a.yaml", "name: a\nathlete: {body_mass_kg: 6e1, torso_length_mm: 5.5e2}\n"
+    p = files("a.yaml", "name: a\nathlete: {body_mass_kg: 6e1, torso_length_mm: 5.5e2, "
+                        "arm_length_mm: 250, forearm_length_mm: 300, height_m: 1.75}\n"
                         "chair: {mass_kg: 010, wheelbase_mm: 0x5DC}\nseat: {torso_deg: +2.e1}\n")
     s = Setup.from_yaml(p)
     assert s.athlete.body_mass_kg == 60.0 and s.athlete.torso_length_mm == 550.0

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from _athlete import athlete_yaml
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import Params, Setup
 from rcmodel.model.body import strength
@@ -76,7 +77,7 @@ def _table_csv(path, torque_fn):
 def test_user_table_round_trips_through_the_athlete_file(tmp_path):
     _table_csv(tmp_path / "torque.csv", lambda a, v: 80 - 0.1 * a - 0.1 * v)
     (tmp_path / "me.yaml").write_text(
-        "name: Table athlete\nathlete: {strength_table: torque.csv}\n", encoding="utf-8")
+        athlete_yaml("Table athlete", "strength_table: torque.csv"), encoding="utf-8")
     setup = Setup.from_yaml(tmp_path / "me.yaml")
     model = strength.for_setup(setup, Params.load())
     assert model.name == "table" and not model.separable

@@ -16,10 +16,17 @@ athlete:
   body_mass_kg: 63            # assumption: within 60.3 +- 4.6 kg (elite Chinese racers)
   height_m: 1.78              # assumption
   strength_scale: 1.0         # literature torque model unscaled
+  sex: male                   # the source of the lengths: de Leva 1996's male proportions
+  classification: T54          # recorded only; the model does not change with the class
+  posture: kneeling           # assumption: the T54-style kneeling cage (the paper gives no posture)
 chair:
   wheel_diameter_mm: 700      # WPA maximum, as in the paper
   pushrim_diameter_mm: 370    # assumption: inside 0.35-0.41 m (literature.md sec. 6)
   mass_kg: 9                  # assumption: modern racers 8-10 kg (literature.md sec. 6, unverified)
+  wheelbase_mm: 1500          # assumption (the paper's dataset): rear axle to front-wheel contact, inside the 64-76 inch overall length of Invacare Top End's guide; wheelie check only
+  centre_of_mass_ahead_mm: 250    # assumption (the paper's dataset): centre of mass of chair plus athlete, ahead of the rear axle; wheelie check only
+  centre_of_mass_height_mm: 300   # assumption (the paper's dataset): that centre of mass above the ground; wheelie check only
+  ground_clearance_mm: 60     # ASSUMPTION: lowest point of the cage floor above the ground; no measured racing-chair value found
 limits:
   torso_deg: [20, 45]         # paper sec. 2.3
   shoulder_deg: [-30, 170]    # paper sec. 2.3
@@ -27,8 +34,10 @@ limits:
 seat:
   shoulder_mm: [80, 332]      # paper sec. 3.1 (assumption for this athlete)
   pelvis_mm: [100, 50]        # paper sec. 3.2 (assumption for this athlete)
-  torso_deg: 20               # DESIGN.md convention
+  torso_deg: 20               # the paper's dataset: the lower torso limit (paper sec. 2.3)
 environment:
   rolling_coefficient: 0.008  # literature.md sec. 3 proposal
   drag_area_m2: 0.22          # literature.md sec. 4b proposal
   air_density_kg_m3: 1.205    # 760 Torr, 20 C
+  rolling_coefficient_v2_s2_m2: 0   # no speed-dependent rolling term (a constant coefficient, literature.md sec. 3 proposal)
+  gravity_m_s2: 9.81          # standard gravity, rounded

@@ -517,15 +517,14 @@ def _check_work(args) -> None:
                       search.MAX_SPRINT_WORK)
 
 
-def _announce_defaults(args) -> None:
-    """One line on stderr naming the fields of --athlete taken from the paper's dataset."""
+def _defaults_note(args) -> str | None:
+    """The one line naming the fields of --athlete taken from the paper's dataset (or None)."""
     if getattr(args, "athlete", None) is None:
-        return
+        return None
     from rcmodel.inputs import origins
 
     note = origins.defaults_note(load(args.athlete, getattr(args, "params", None))[0], args.athlete)
-    if note:
-        print(f"rcmodel {args.command}: note: {note}", file=sys.stderr)
+    return note and f"rcmodel {args.command}: note: {note}"
 
 
 def _check_outputs(args) -> None:
@@ -547,9 +546,12 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         _check_outputs(args)
-        _announce_defaults(args)
+        note = _defaults_note(args)
         _check_work(args)
-        return args.func(args)
+        status = args.func(args)
+        if note and status == 0:  # after the run (an error stays the one line of a failed run)
+            print(note, file=sys.stderr)
+        return status
     except InputError as exc:
         text = " ".join(str(exc).split())  # one line, whatever the message holds
         text = text if len(text) <= MAX_MESSAGE_CHARS else text[:MAX_MESSAGE_CHARS] + "..."

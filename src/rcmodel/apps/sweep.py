@@ -464,8 +464,8 @@ def _run_grid(all_jobs, out, grids, p, *, executor, quick, progress, prog,
         if not mine or not all(o.ok for _, o in mine):
             continue  # a partial grid is never written over a previous complete one
         rows = [tables.grid_row(pj.grid_values, o.result) for pj, o in mine]
-        written += write_grid(j, rows, labels, out, p, quick=quick, specs=list(dict.fromkeys(g.spec for g in grids)),
-                              model=model)
+        written += write_grid(j, rows, labels, out, p, quick=quick,
+                              specs=list(dict.fromkeys(g.spec for g in grids)), model=model)
     ordered = errors + [results[k] for k in range(len(points))]
     return SweepReport(all_jobs, ordered, written)
 

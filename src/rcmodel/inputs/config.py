@@ -312,11 +312,13 @@ def _reject_unknown(data: dict, allowed: list[str], origin: str, prefix: str) ->
     for key in data:
         if not isinstance(key, str):
             raise InputError(f"{origin}: field name {prefix}{show(key)} is not a text; allowed: "
-                             f"{', '.join(prefix + a for a in allowed)}")
+                             f"{', '.join(allowed)}")
         if key not in allowed:
             close = difflib.get_close_matches(str(key), allowed, n=1)
             hint = f"; did you mean '{prefix}{close[0]}'?" if close else f"; allowed: {', '.join(allowed)}"
-            raise InputError(f"{origin}: unknown field '{prefix}{show(key)[1:-1]}'{hint}")
+            shown = show(key)[1:-1]
+            shown = shown if len(shown) <= 40 else shown[:18] + "..." + shown[-18:]
+            raise InputError(f"{origin}: unknown field '{prefix}{shown}'{hint}")
 
 
 def _range_text(meta: dict) -> str:

@@ -1,14 +1,17 @@
 """Parameter grids over athlete-file fields: ``--grid FIELD=START:STOP:STEP`` of ``rcmodel sweep``.
 
 A grid varies athlete-file fields by dotted name (``chair.pushrim_diameter_mm``;
-``seat.shoulder_mm[1]`` picks one member of a pair). :func:`parse_grid` reads one option,
-:func:`grid_points` makes every combination and validates each through :meth:`Setup.replace`
-before anything runs, so that a bad grid is a one-line error; each point is then one
-:func:`rcmodel.studies.athlete.athlete_result`.
+``seat.shoulder_mm[1]`` picks one member of a pair; a pair named without an index,
+``seat.shoulder_mm=0:100:50``, varies both coordinates over the same values, every combination).
+:func:`parse_grids` reads the options, :func:`check_values` refuses a value outside its field's
+range whatever the athlete, :func:`grid_points` makes every combination and validates each through
+:meth:`Setup.replace` before anything runs, so that a bad grid is a one-line error; each point is
+then one :func:`rcmodel.studies.athlete.athlete_result`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from dataclasses import dataclass
@@ -17,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rcmodel.errors import InputError
-from rcmodel.inputs.config import Setup
+from rcmodel.inputs.config import SECTIONS, Setup
 
 #: Most points of one grid (all fields together): each point is two searches (about a second).
 MAX_GRID_POINTS = 2000
@@ -81,6 +84,36 @@ def parse_grid(spec: str) -> Grid:
     return Grid(spec=shown, field=name, index=None if index is None else int(index), values=values)
 
 
+def _is_pair(name: str) -> bool:
+    section, _, field = name.partition(".")
+    klass = SECTIONS.get(section)
+    found = [f for f in dataclasses.fields(klass) if f.name == field] if klass else []
+    return bool(found) and isinstance(found[0].default, tuple)
+
+
+def parse_grids(specs: list[str]) -> list[Grid]:
+    """Every ``--grid`` option parsed (:func:`parse_grid`); a pair field without an index
+    (``seat.shoulder_mm=0:100:50``) becomes two grids, ``[0]`` and ``[1]``, over the same values."""
+    out = []
+    for spec in specs:
+        g = parse_grid(spec)
+        if g.index is None and _is_pair(g.field):
+            out += [dataclasses.replace(g, index=i) for i in (0, 1)]
+        else:
+            out.append(g)
+    return out
+
+
+def _specs(grids: list[Grid]) -> str:
+    """The options as given (a pair's option once)."""
+    return " --grid ".join(dict.fromkeys(g.spec for g in grids))
+
+
+def check_values(grids: list[Grid]) -> None:
+    """Refuse a value outside its field's range, whatever the athlete (one line naming --grid)."""
+    grid_points(Setup(name="--grid"), grids)
+
+
 def _grid_changes(setup: Setup, grids: list[Grid], values: tuple[float, ...]) -> dict:
     changes: dict[str, Any] = {}
     for g, v in zip(grids, values, strict=True):
@@ -120,10 +153,10 @@ def grid_points(setup: Setup, grids: list[Grid]) -> list[tuple[dict, Setup]]:
     for combo in np.ndindex(*(len(g.values) for g in grids)):
         values = tuple(g.values[i] for g, i in zip(grids, combo, strict=True))
         try:
-            point = setup.replace(**_grid_changes(setup, grids, values))
-        except InputError as exc:
+            point = setup.replace("--grid", **_grid_changes(setup, grids, values))
+        except InputError as exc:  # the caller names the athlete file: not its path again here
             bad = ", ".join(f"{lab}={v:g}" for lab, v in zip(labels, values, strict=True))
-            raise InputError(f"--grid {' --grid '.join(g.spec for g in grids)} ({bad}): "
-                             f"{exc}") from None
+            why = str(exc).removeprefix(f"{setup.path or setup.name}: ")
+            raise InputError(f"--grid {_specs(grids)} ({bad}): {why}") from None
         out.append((dict(zip(labels, values, strict=True)), point))
     return out
