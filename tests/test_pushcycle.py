@@ -210,7 +210,7 @@ def test_seat_constraint_switch(paper):
     got = push_seat.cruise_positions(setup, on, np.array([0.0, 0.0]), np.array([0.3, 0.4]))
     assert got["reason"].tolist()[0] == "seat" and got["v_mean_m_s"][0] == 0
     assert got["v_mean_m_s"][1] > 0
-    best = push_seat.optimise(setup, on, steps_mm=(50.0, 25.0), refine=False)
+    best = push_seat.optimise(setup, on, steps_mm=(50.0, 25.0), refine=False).to_dict()
     assert best["shoulder_mm"][1] >= setup.chair.wheel_radius_m * 1000 - 1e-9
 
 

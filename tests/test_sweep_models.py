@@ -57,7 +57,7 @@ def test_cycle_key_equals_the_model_functions_called_directly(paper_athlete, bot
     for joint in ("shoulder", "elbow"):
         _close(cyc["at_shoulder"]["peak_joint_speed_deg_s"][joint],
                direct["peak_joint_speed_deg_s"][joint])
-    opt = push_seat.optimise(setup, params, steps_mm=(50.0, 10.0), refine=False)
+    opt = push_seat.optimise(setup, params, steps_mm=(50.0, 10.0), refine=False).to_dict()
     assert cyc["optimum"]["shoulder_mm"] == pytest.approx(opt["shoulder_mm"], abs=1e-6)
     _close(cyc["optimum"]["v_mean_m_s"], opt["v_mean_m_s"])
     assert cyc["optimum"]["at_edge"] is opt["at_edge"]

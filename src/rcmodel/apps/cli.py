@@ -178,7 +178,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="per-cell execution timeout of a report [s] (default 600)")
     p.add_argument("--template", metavar="NOTEBOOK", default=None,
                    help="report template (default: the athlete report shipped in rcmodel/report)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress line on stderr (done/total, failed, reused, ETA)")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the report of every athlete whose inputs (athlete file, strength table, "
+                        "parameter set, grids, model, template, package) are unchanged since it was "
+                        "written: not computed again, its files untouched")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
                    help="run the reports on a Dask cluster (dask.distributed) instead of --jobs "
                         "local processes; files are still written here (README: Sweeps on a cluster)")
@@ -469,7 +474,8 @@ def _sprint_push(args, setup, params) -> int:
         # the paper model's default grid (20 2) is too fine for integrated races: 50 10 instead
         steps = (push_sprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
                  else tuple(args.step_mm))
-        opt = push_sprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m)
+        opt = push_sprint.optimise(setup, params, steps_mm=steps,
+                                   distance_m=args.distance_m).to_dict()
         x, y = (v / 1000 for v in opt["pelvis_mm"])
     else:
         opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)

@@ -102,7 +102,10 @@ class Optimum:
     the long-distance model, ``pelvis_mm`` for the sprint) and the objective with its unit in the
     key (``v_max_m_s``; ``t_100m_s`` and ``t_s``). ``box_mm`` is the search box and ``at_edge``
     says whether the refined best lies on its boundary (the unconstrained optimum is then outside
-    the box).
+    the box). ``active_constraints`` names what holds the optimum where it is: ``box`` for the
+    search region's artificial edge (a finding to explain, never an answer), or the model's own
+    limits (e.g. ``wheel_top``); empty for an interior optimum. The seat search a builder sets
+    (:mod:`rcmodel.model.seat`) names its physical constraints the same way.
     """
 
     coarse: dict
@@ -110,6 +113,17 @@ class Optimum:
     refined: dict
     box_mm: dict
     at_edge: bool
+    active_constraints: tuple = ()
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the refined best's keys, then ``at_edge``, ``active_constraints``,
+        ``coarse``, ``fine``, ``refined`` and ``search_box_mm``."""
+        out = dict(self.refined)
+        out.update({"at_edge": bool(self.at_edge),
+                    "active_constraints": list(self.active_constraints),
+                    "coarse": self.coarse, "fine": self.fine, "refined": self.refined,
+                    "search_box_mm": {k: list(v) for k, v in self.box_mm.items()}})
+        return out
 
 
 def optimum(result: SearchResult, pack, x_mm, y_mm, *, key: str, tol_mm: float = 1e-6) -> Optimum:
@@ -119,7 +133,8 @@ def optimum(result: SearchResult, pack, x_mm, y_mm, *, key: str, tol_mm: float =
     edge = (abs(bx - x_mm[0]) < tol_mm or abs(bx - x_mm[1]) < tol_mm
             or abs(by - y_mm[0]) < tol_mm or abs(by - y_mm[1]) < tol_mm)
     return Optimum(coarse=pack(result.coarse), fine=pack(result.fine), refined=refined,
-                   box_mm={"x": list(x_mm), "y": list(y_mm)}, at_edge=bool(edge))
+                   box_mm={"x": list(x_mm), "y": list(y_mm)}, at_edge=bool(edge),
+                   active_constraints=("box",) if edge else ())
 
 
 def _best(values, xs, ys, maximise):

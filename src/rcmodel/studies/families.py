@@ -117,7 +117,9 @@ def _push_long_line(out, optimised) -> str:
 def _push_long_optimise(setup, params, steps_mm) -> dict:
     from rcmodel.model.push import seat as push_seat
 
-    return push_seat.optimise(setup, params, steps_mm=tuple(steps_mm))
+    out = push_seat.optimise(setup, params, steps_mm=tuple(steps_mm)).to_dict()
+    out["on_seat_constraint"] = "wheel_top" in out["active_constraints"]
+    return out
 
 
 #: Work per position of the push family's map: ~24 speeds x 720 half-degree points.

@@ -87,7 +87,7 @@ def answer(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=True,
         setup, p = load(path, params)
         paper_opt = longdist.optimise(setup, p, steps_mm=steps_mm, refine=refine).refined
         p = p.replace(seat_constraint=seat_constraint)
-        cyc = push_seat.optimise(setup, p, steps_mm=steps_mm, refine=refine)
+        cyc = push_seat.optimise(setup, p, steps_mm=steps_mm, refine=refine).to_dict()
         x, y = (v / 1000 for v in cyc["shoulder_mm"])
         at = cruise.cruise(setup, p, x, y).at()
         rows.append({
@@ -98,7 +98,7 @@ def answer(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=True,
             "paper_at_box_edge": push_seat.at_edge(paper_opt["shoulder_mm"]),
             "push_shoulder_mm": cyc["shoulder_mm"], "push_v_mean_m_s": cyc["v_mean_m_s"],
             "push_at_edge": cyc["at_edge"],
-            "push_on_seat_constraint": cyc["on_seat_constraint"],
+            "push_on_seat_constraint": "wheel_top" in cyc["active_constraints"],
             "push_contact_arc_deg": at["contact_arc_deg"],
             "push_frequency_hz": at["push_frequency_hz"],
             "push_recovery_time_s": at["recovery_time_s"],
@@ -171,7 +171,7 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
     for t_min in values_s:
         p = params.replace(recovery_min_s=float(t_min), seat_constraint="none")
         c = cruise.cruise(setup, p, x, y).at()
-        best = push_seat.optimise(setup, p, steps_mm=optimum_steps_mm, refine=False)
+        best = push_seat.optimise(setup, p, steps_mm=optimum_steps_mm, refine=False).to_dict()
         rows.append({"recovery_min_s": float(t_min),
                      **{k: c[k] for k in ("push_frequency_hz", "relative_push_time",
                                           "contact_arc_deg", "v_mean_m_s", "recovery_time_s")},

@@ -126,9 +126,10 @@ def at_edge(point_mm, box_mm=search.SHOULDER_BOX_MM, tol_mm=1e-6) -> bool:
 
 
 def optimise(setup, params, *, x_mm=search.SHOULDER_BOX_MM["x"], y_mm=search.SHOULDER_BOX_MM["y"],
-             steps_mm=(20.0, 2.0), refine=True) -> dict:
-    """Best shoulder for the cycle model's mean speed: ``{shoulder_mm, v_mean_m_s, at_edge,
-    on_seat_constraint, coarse, fine, refined, search_box_mm}``.
+             steps_mm=(20.0, 2.0), refine=True) -> search.Optimum:
+    """Best shoulder for the push-recovery model's mean speed: a :class:`search.Optimum` (stages
+    ``{shoulder_mm, v_mean_m_s}``; ``active_constraints``: ``box`` on the search box's edge,
+    ``wheel_top`` on the seat constraint).
 
     With ``params.seat_constraint`` on, the grids cover the admissible part of the box only.
     """
@@ -147,9 +148,9 @@ def optimise(setup, params, *, x_mm=search.SHOULDER_BOX_MM["x"], y_mm=search.SHO
         return {"shoulder_mm": [p[0], p[1]], "v_mean_m_s": p[2]}
 
     best = r.refined
-    return {"shoulder_mm": [best[0], best[1]], "v_mean_m_s": best[2],
-            "at_edge": at_edge(best[:2], box),
-            "on_seat_constraint": bool(y_lo > y_mm[0] and abs(best[1] - y_lo) < 1e-6),
-            "coarse": pack(r.coarse),
-            "fine": pack(r.fine), "refined": pack(r.refined),
-            "search_box_mm": {"x": list(x_mm), "y": list(y_mm)}}
+    edge = at_edge(best[:2], box)
+    on_seat = bool(y_lo > y_mm[0] and abs(best[1] - y_lo) < 1e-6)
+    active = (("box",) if edge else ()) + (("wheel_top",) if on_seat else ())
+    return search.Optimum(coarse=pack(r.coarse), fine=pack(r.fine), refined=pack(r.refined),
+                          box_mm={"x": list(x_mm), "y": list(y_mm)}, at_edge=edge,
+                          active_constraints=active)

@@ -498,13 +498,13 @@ def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_
 
 
 def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRINT_BOX_MM["y"],
-             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None) -> dict:
+             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None) -> search.Optimum:
     """Best pelvis for the shortest race: the paper model's box, coarse to fine.
 
     The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
-    pushes). Returns ``{"pelvis_mm", "t_100m_s" (or the distance's key), "t_s", "at_edge",
-    "coarse", "fine", "search_box_mm"}``.
+    pushes). Returns a :class:`~rcmodel.model.search.Optimum` (stages ``{"pelvis_mm",
+    "t_100m_s" (or the distance's key), "t_s"}``).
     """
     race.check_distance(distance_m)
     steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
@@ -519,8 +519,4 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
     def pack(p):
         return {"pelvis_mm": [float(p[0]), float(p[1])], key: float(p[2]), "t_s": float(p[2])}
 
-    opt = search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
-    out = dict(opt.refined)
-    out.update({"at_edge": opt.at_edge, "coarse": opt.coarse, "fine": opt.fine,
-                "search_box_mm": opt.box_mm})
-    return out
+    return search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
