@@ -108,3 +108,18 @@ def test_cli_seat_bad_event_exits_2(capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["seat", "--event", "marathon"])
     assert exc.value.code == 2
+
+
+def test_sitting_posture_is_searched_inside_its_own_region():
+    """A seated racer (knees up, feet on the cage floor): its own region, a different seat."""
+    import dataclasses
+
+    setup, params = config.load(None, "literature")
+    sitting = dataclasses.replace(setup, athlete=dataclasses.replace(setup.athlete, posture="sitting"))
+    out = seat_answer.answer(sitting, params, "long", "paper", quick=True)
+    _check(out, sitting)
+    assert out["posture"] == "sitting"
+    kneel = seat_answer.answer(setup, params, "long", "paper", quick=True)
+    assert out["seat_mm"] != kneel["seat_mm"]
+    # knees up: the thigh rises from the hip to the knee
+    assert out["thigh_deg"] > 0 > kneel["thigh_deg"]

@@ -110,9 +110,9 @@ def search(setup, objective, *, maximise: bool, steps_mm=(10.0, 2.0),
     xs, ys = _grid(x_lo, x_hi, steps_mm[0]), _grid(y_lo, y_hi, steps_mm[0])
     offs = np.array([o for o in offsets_deg if o >= 0])
     yy, xx, oo = np.meshgrid(ys, xs, offs, indexing="ij")
-    bb = beta_min(yy) + oo
-    keep = np.isfinite(bb) & (bb <= top + 1e-9)
-    bb = np.where(keep, np.minimum(bb, top), np.nan)
+    bm = beta_min(yy)
+    keep = np.isfinite(bm) & (bm <= top + 1e-9)   # a hip whose trunk cannot rise above upright: none
+    bb = np.where(keep, np.minimum(bm + oo, top), np.nan)
     vals = np.full(bb.shape, -np.inf if maximise else np.inf)
     vals[keep] = ev(xx[keep], yy[keep], bb[keep])
     pick = np.argmax(vals, axis=-1) if maximise else np.argmin(vals, axis=-1)
@@ -130,8 +130,9 @@ def search(setup, objective, *, maximise: bool, steps_mm=(10.0, 2.0),
         fo = np.maximum(off + np.arange(-fine_span, fine_span + 1), 0.0)
         fo = np.unique(np.append(fo, 0.0) if off < fine_span else fo)
         gy, gx, go = np.meshgrid(np.unique(fy), np.unique(fx), fo, indexing="ij")
-        gb = np.minimum(beta_min(gy) + go, top)
-        ok = np.isfinite(gb)
+        gm = beta_min(gy)
+        ok = np.isfinite(gm) & (gm <= top + 1e-9)
+        gb = np.where(ok, np.minimum(gm + go, top), np.nan)
         v = np.full(gb.shape, -np.inf if maximise else np.inf)
         v[ok] = ev(gx[ok], gy[ok], gb[ok])
         k = int(np.argmax(v) if maximise else np.argmin(v))
@@ -204,7 +205,7 @@ def _next_to_infeasible(ev, best, step, beta_min, region, top):
         if off + db < 0:
             continue
         nb = float(beta_min(ny)) + off + db
-        if np.isfinite(nb) and nb <= top + 1e-9:
+        if np.isfinite(nb) and nb <= top + 1e-9 and float(beta_min(ny)) <= top + 1e-9:
             pts.append((nx, ny, nb))
     if not pts:
         return False
