@@ -22,4 +22,5 @@ recovery_min_s: 0.0                   # optional user floor on the recovery time
 contact_rule: optimal                 # catch and release for the highest mean speed
 recovery_rule: dynamics               # the arm's minimum-time recovery: de Leva 1996 inertia, the push's maximal joint torques (rcmodel.model.push.recovery)
 seat_constraint: none                 # ASSUMPTION switch: wheel_top = shoulder no lower than the wheel top
+drag_posture: frontal_area           # posture seat search: C_dA +30 % from trunk down to up (MacLeish et al. 1993, JRRD 30(2):233, A), anchored at the athlete file's drag area; forte_range: 0.24-0.41 m2 (Forte et al. 2018 CFD, A); fixed: the file's value
 overrides: {}
