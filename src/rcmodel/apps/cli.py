@@ -236,13 +236,13 @@ def cmd_seat(args) -> int:
         _emit_json(out)
         return 0
     key = "v_mean_m_s" if args.event == "long" else "t_100m_s"
-    w = out["within_1pct_mm"]
+    w = {k: ["?" if v is None else f"{v:.0f}" for v in pair] for k, pair in out["within_1pct_mm"].items()}
     print(f"{out['athlete']} ({out['posture']}), {args.event}, {args.model} model: hip "
           f"({out['seat_mm'][0]:.0f}, {out['seat_mm'][1]:.0f}) mm from the rear axle, trunk "
           f"{out['trunk_deg']:.1f} deg, shoulder ({out['shoulder_mm'][0]:.0f}, "
           f"{out['shoulder_mm'][1]:.0f}) mm, {key} {out[key]:.3f}; held by "
           f"{', '.join(out['active_constraints']) or 'the optimum itself'}; within 1 %: x "
-          f"{w['x'][0]:.0f}..{w['x'][1]:.0f}, y {w['y'][0]:.0f}..{w['y'][1]:.0f} mm")
+          f"{w['x'][0]}..{w['x'][1]}, y {w['y'][0]}..{w['y'][1]} mm ({out['run_s']:.1f} s)")
     return 0
 
 
