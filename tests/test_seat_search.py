@@ -123,3 +123,12 @@ def test_sitting_posture_is_searched_inside_its_own_region():
     assert out["seat_mm"] != kneel["seat_mm"]
     # knees up: the thigh rises from the hip to the knee
     assert out["thigh_deg"] > 0 > kneel["thigh_deg"]
+
+
+def test_cli_seat_wheel_over_the_rule_is_one_line_error(tmp_path, capsys):
+    text = (Path(config.ATHLETES_DIR) / "paper.yaml").read_text()
+    bad = tmp_path / "big-wheel.yaml"
+    bad.write_text(text.replace("wheel_diameter_mm: 700", "wheel_diameter_mm: 710"))
+    assert cli.main(["seat", "--athlete", str(bad), "--quick"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "chair.wheel_diameter_mm" in err[0] and "700" in err[0]
