@@ -124,7 +124,9 @@ class Body:
 
 
 def body(setup) -> Body:
-    """The athlete's :class:`Body`: the file's segments, estimates where the file gives none."""
+    """The athlete's :class:`Body`: the file's segments, estimates where the file gives none
+    (:func:`rcmodel.inputs.anthropometry.estimate`; without ``athlete.sex``, the male proportions,
+    and ``sex`` is listed among the estimates)."""
     a = setup.athlete
     sex = getattr(a, "sex", None) or "male"
     est = anthropometry.estimate(a.height_m, a.body_mass_kg, sex)
@@ -135,6 +137,8 @@ def body(setup) -> Body:
             estimated.append(name)
             given = est[name].value
         values[name] = float(given) / 1000.0
+    if estimated and not getattr(a, "sex", None):
+        estimated.append("sex")   # not given: the male proportions (the athlete files' own)
     posture = getattr(a, "posture", None) or "kneeling"
     if posture not in POSTURES:
         raise InputError(f"athlete.posture = {posture!r}: allowed {', '.join(POSTURES)}")
