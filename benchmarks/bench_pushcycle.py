@@ -67,7 +67,11 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
     t = stroke.terms(setup, params, x_m, y_m)
     rel = int(round(arc_deg))
     ci = int(np.argmin(np.abs(t.alpha_deg[0, ::2] - catch_alpha_deg)))
-    t_rec = float(stroke.recovery_time_s(t.q[0, 2 * (ci + rel)], t.q[0, 2 * ci], c))
+
+    def t_rec(v_release, v_catch):
+        """The model's recovery time (the dynamics rule: speed-dependent, matched catch)."""
+        return float(stroke.state_recovery(t, np.array([0]), np.array([ci]), np.array([ci + rel]),
+                                           np.array([v_release]), np.array([v_catch]))[0])
 
     def resist(v):
         return c.f0_N + c.f2_N_s2_m2 * v * v
@@ -82,7 +86,8 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
 
     def gap(v):
         s = solve_ivp(rhs, (0, 5), [0.0, v], events=released, rtol=1e-8, atol=1e-11)
-        r = solve_ivp(lambda _t, y: [-resist(y[0]) / m], (0, t_rec), [s.y[1, -1]], rtol=1e-10,
+        r = solve_ivp(lambda _t, y: [-resist(y[0]) / m], (0, t_rec(s.y[1, -1], v)), [s.y[1, -1]],
+                      rtol=1e-10,
                       atol=1e-12)
         return r.y[0, -1] - v, s.t[-1]
 

@@ -10,19 +10,31 @@ from rcmodel.model.push import cruise, recovery, stroke
 
 
 def test_bang_bang_rest_to_rest_and_through_speed():
-    """Double integrator, |a| <= A: rest to rest over d takes 2 sqrt(d / A); from v0 = v1 = v
-    backwards over d with no cap: v_s^2 = v^2 + A d, T = 2 (v + v_s) / A (by hand)."""
+    """Double integrator, |a| <= A in every segment: rest to rest over d takes 2 sqrt(d / A); from
+    v0 = v1 = v backwards over d: v_s^2 = v^2 + A d, T = 2 (v + v_s) / A (by hand)."""
     d, a = np.array([0.8]), np.array([50.0])
-    big = np.array([1e9])
-    t = recovery._bang_bang(d, np.zeros(1), np.zeros(1), a, a, big, big)
-    assert t[0] == pytest.approx(2 * np.sqrt(0.8 / 50.0))
+    t, vs = recovery._bang_bang(d, np.zeros(1), np.zeros(1), a, a, a, a)
+    assert t[0] == pytest.approx(2 * np.sqrt(0.8 / 50.0)) and vs[0] == pytest.approx(np.sqrt(40.0))
     v = 3.0
-    t = recovery._bang_bang(-d, np.full(1, v), np.full(1, v), a, a, big, big)
-    vs = np.sqrt(v * v + 50.0 * 0.8)
-    assert t[0] == pytest.approx(2 * (v + vs) / 50.0)
-    # a catch speed beyond the cap cannot be reached
-    assert np.isinf(recovery._bang_bang(d, np.zeros(1), np.full(1, 20.0), a, a, np.full(1, 15.0),
-                                        np.full(1, 15.0)))[0]
+    t, vs = recovery._bang_bang(-d, np.full(1, v), np.full(1, v), a, a, a, a)
+    assert t[0] == pytest.approx(2 * (v + np.sqrt(v * v + 50.0 * 0.8)) / 50.0)
+    # braking (eccentric) and speeding up (concentric) at different rates, rest to rest over d:
+    # d = v_s^2 / (2 c) + v_s^2 / (2 e), T = v_s / c + v_s / e
+    e, c = np.array([80.0]), np.array([20.0])
+    t, vs = recovery._bang_bang(d, np.zeros(1), np.zeros(1), e, e, c, c)
+    v_s = np.sqrt(2 * 0.8 / (1 / 20.0 + 1 / 80.0))
+    assert t[0] == pytest.approx(v_s / 20.0 + v_s / 80.0)
+
+
+def test_unreachable_catch_speed_is_infeasible(paper):
+    setup, params = paper
+    t = stroke.terms(setup, params, 0.08, 0.332)
+    arm = t.c.arm
+    cap = arm.speed_caps[0]                      # shoulder flexion
+    q0, q1 = np.array([0.2, 1.0]), np.array([0.6, 1.2])
+    fast = recovery.approx_time(arm, 0.3, q0, np.zeros(2), q1, np.array([cap * 1.1, 0.0]))
+    slow = recovery.approx_time(arm, 0.3, q0, np.zeros(2), q1, np.array([cap * 0.5, 0.0]))
+    assert np.isinf(fast) and np.isfinite(slow)
 
 
 @pytest.fixture(scope="module")

@@ -53,3 +53,27 @@ def coast_time(v0_m_s, distance_m, *, mass_kg, f0_N, f2_N_s2_m2):
             disc = v0 * v0 - 2 * f0 * d / m
             return np.where(disc >= 0, (v0 - np.sqrt(np.maximum(disc, 0))) * m / f0, np.inf)
         return d / v0
+
+
+def coast_down_time(v0_m_s, v1_m_s, *, mass_kg, f0_N, f2_N_s2_m2):
+    """Time for the coasting chair to slow from ``v0_m_s`` to ``v1_m_s`` (<= v0) [s]:
+
+    .. math:: t = \\frac{M}{\\sqrt{f_0 f_2}} \\Big(\\arctan\\frac{v_0}{c} - \\arctan\\frac{v_1}{c}\\Big),
+              \\quad c = \\sqrt{f_0 / f_2}
+
+    (and its limits f0 = 0, f2 = 0; inf without resistance); 0 where v1 >= v0. Broadcasts.
+    """
+    v0, v1 = np.asarray(v0_m_s, float), np.asarray(v1_m_s, float)
+    v1 = np.minimum(v1, v0)
+    m, f0, f2 = float(mass_kg), float(f0_N), float(f2_N_s2_m2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if f0 > 0 and f2 > 0:
+            c = np.sqrt(f0 / f2)
+            t = m / np.sqrt(f0 * f2) * (np.arctan(v0 / c) - np.arctan(v1 / c))
+        elif f2 > 0:
+            t = m / f2 * (1 / v1 - 1 / v0)
+        elif f0 > 0:
+            t = m * (v0 - v1) / f0
+        else:
+            t = np.where(v1 < v0, np.inf, 0.0)
+    return np.where(v1 >= v0, 0.0, t)

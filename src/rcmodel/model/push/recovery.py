@@ -36,11 +36,11 @@ Solved two ways:
     Jacobian is a forward difference evaluated in one vectorised batch. The answer is checked by
     re-integrating its controls with ``solve_ivp`` (``end_error``).
 :func:`approx_time` (fast, for maps and races)
-    each joint on its own as a double integrator with constant accelerations between its two
-    boundary states (time-optimal: bang-bang with one switch, closed form, :func:`_bang_bang`):
-    the inertia det M / M_kk the joint meets when the other is free, gravity and the torques at the
-    mean pose, the velocity factor at the joint's mean boundary speed, T = max over the joints. Its
-    error against :func:`solve` is measured by
+    each joint on its own, time-optimal between its two boundary states with one switch of its
+    torque (bang-bang, closed form, :func:`_bang_bang`): the inertia M_jj it meets when the
+    other joint is held, gravity and the isometric torques at the mean pose, braking segments at
+    the eccentric bound, speeding-up segments with the velocity factor at half their top speed;
+    T = max over the joints. Its error against :func:`solve` is measured by
     :func:`rcmodel.studies.rhythm.approximation_error` and stated in the book and in
     :data:`APPROX_ERROR_BOUND` (tested); it neglects the coupling of the joints, so it is not a bound.
 
@@ -262,73 +262,157 @@ def _reintegrate(arm, beta, x0, x1, s, T, n):
 
 
 # ------------------------------------------------------------------------------------------
-# fast approximation: each joint alone, bang-bang at constant accelerations, closed form
+# fast approximation: each joint alone, bang-bang, eccentric and concentric segments, closed form
 # ------------------------------------------------------------------------------------------
 
-def _bang_bang(d, v0, v1, a_up, a_dn, cap_up, cap_dn):
-    """Minimum time [s] of a double integrator from (0, v0) to (d, v1) with accelerations
-    a_up (towards +) and a_dn (towards -) and speeds within [-cap_dn, cap_up] (one switch, a cruise
-    at the cap if the distance needs more); inf where v1 lies beyond the caps.
+def _bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg):
+    """Minimum time [s] of one joint from speed v0 to v1 over the displacement d, one switch of the
+    torque between its two bounds, with constant accelerations per segment: braking a motion in +
+    (eccentric extensors) at e_pos, braking a motion in - (eccentric flexors) at e_neg, speeding up
+    in + (concentric flexors) at c_pos, in - (concentric extensors) at c_neg (all > 0).
 
-    Below both ends (first -, then +): d = (v0^2 - v_s^2)/(2 a_dn) + (v1^2 - v_s^2)/(2 a_up);
-    above both ends (first +, then -): d = (v_s^2 - v0^2)/(2 a_up) + (v_s^2 - v1^2)/(2 a_dn).
+    Down first (the switch speed v_s below both ends): with P = max(v, 0), N = min(v, 0) at each end,
+    for v_s <= 0,
+
+    .. math:: d = \\frac{P_0^2}{2e_+} + \\frac{N_0^2}{2c_-} + \\frac{N_1^2}{2e_-} + \\frac{P_1^2}{2c_+}
+              - v_s^2 \\Big(\\frac{1}{2c_-} + \\frac{1}{2e_-}\\Big),
+
+    for v_s >= 0: d = (v0^2 - v_s^2)/(2 e_+) + (v1^2 - v_s^2)/(2 c_+); up first the mirror image.
+    The smallest time over the admissible branches (one is admissible for any (d, v0, v1)).
+    Returns ``(time, switch speed)``.
     """
+    ep, en, cp, cn = 1.0 / e_pos, 1.0 / e_neg, 1.0 / c_pos, 1.0 / c_neg
+    p0, n0, p1, n1 = np.maximum(v0, 0), np.minimum(v0, 0), np.maximum(v1, 0), np.minimum(v1, 0)
+    p0s, n0s, p1s, n1s = p0 * p0, n0 * n0, p1 * p1, n1 * n1
+    lo, hi = np.minimum(v0, v1), np.maximum(v0, v1)
+    dd = 2.0 * d
     with np.errstate(invalid="ignore", divide="ignore"):
-        ka, kd = 0.5 / a_up, 0.5 / a_dn
-        best = np.full(np.shape(d), np.inf)
-        # first -, then +: switch speed v_s <= min(v0, v1), v_s >= -cap_dn
-        vs2 = (v0 * v0 * kd + v1 * v1 * ka - d) / (kd + ka)
-        for sign in (-1.0, 1.0):
-            vs = sign * np.sqrt(np.maximum(vs2, 0.0))
-            ok = (vs2 >= 0) & (vs <= np.minimum(v0, v1) + 1e-12)
-            t = (v0 - vs) / a_dn + (v1 - vs) / a_up
-            over = vs < -cap_dn                               # cruise at -cap_dn
-            x_ph = (v0 * v0 - cap_dn ** 2) * kd + (v1 * v1 - cap_dn ** 2) * ka
-            t_cap = (v0 + cap_dn) / a_dn + (v1 + cap_dn) / a_up + (x_ph - d) / cap_dn
-            t = np.where(over, t_cap, t)
-            best = np.where(ok & (t < best), t, best)
-        # first +, then -: v_s >= max(v0, v1), v_s <= cap_up
-        vs2 = (d + v0 * v0 * ka + v1 * v1 * kd) / (ka + kd)
-        for sign in (-1.0, 1.0):
-            vs = sign * np.sqrt(np.maximum(vs2, 0.0))
-            ok = (vs2 >= 0) & (vs >= np.maximum(v0, v1) - 1e-12)
-            t = (vs - v0) / a_up + (vs - v1) / a_dn
-            over = vs > cap_up
-            x_ph = (cap_up ** 2 - v0 * v0) * ka + (cap_up ** 2 - v1 * v1) * kd
-            t_cap = (cap_up - v0) / a_up + (cap_up - v1) / a_dn + (d - x_ph) / cap_up
-            t = np.where(over, t_cap, t)
-            best = np.where(ok & (t < best), t, best)
-    return np.where((v1 > cap_up) | (v1 < -cap_dn), np.inf, best)
+        # down first, v_s <= 0
+        vs = -np.sqrt((p0s * ep + n0s * cn + n1s * en + p1s * cp - dd) / (cn + en))
+        t = p0 * ep + (n0 - vs) * cn + (n1 - vs) * en + p1 * cp
+        ok = vs <= np.minimum(lo, 0)
+        best, best_vs = np.where(ok, t, np.inf), np.where(ok, vs, 0.0)
+        # down first, 0 <= v_s <= both ends
+        vs = np.sqrt((v0 * v0 * ep + v1 * v1 * cp - dd) / (ep + cp))
+        t = (v0 - vs) * ep + (v1 - vs) * cp
+        use = (vs <= lo) & (t < best)
+        best, best_vs = np.where(use, t, best), np.where(use, vs, best_vs)
+        # up first, v_s >= 0
+        vs = np.sqrt((dd + n0s * en + p0s * cp + p1s * ep + n1s * cn) / (cp + ep))
+        t = (vs - p0) * cp + (vs - p1) * ep - n0 * en - n1 * cn
+        use = (vs >= np.maximum(hi, 0)) & (t < best)
+        best, best_vs = np.where(use, t, best), np.where(use, vs, best_vs)
+        # up first, both ends <= v_s <= 0
+        vs = -np.sqrt((dd + v0 * v0 * en + v1 * v1 * cn) / (en + cn))
+        t = (vs - v0) * en + (vs - v1) * cn
+        use = (vs >= hi) & (t < best)
+        best, best_vs = np.where(use, t, best), np.where(use, vs, best_vs)
+    return best, best_vs
+
+
+_ACTUATORS = np.array([[0, 1], [2, 3]])      # [joint, flexion|extension]
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """The speed-independent part of :func:`approx_time` for many cases (arrays ``S + (2,)`` per
+    joint, ``iso`` ``S + (2, 2)``): displacement ``d``, joint rotation per unit of hand speed at
+    release ``a0`` and catch ``a1`` (w = a u), the joint's inertia with the other joint held, gravity
+    and the angle torques at the mean pose ``qm``."""
+
+    d: np.ndarray
+    a0: np.ndarray
+    a1: np.ndarray
+    inertia: np.ndarray
+    grav: np.ndarray
+    iso: np.ndarray
+    qm: np.ndarray
+
+    def take(self, index) -> Prepared:
+        return Prepared(*(getattr(self, f)[index] for f in
+                          ("d", "a0", "a1", "inertia", "grav", "iso", "qm")))
+
+
+def prepare(arm: Arm, beta_rad, q0, q1, a0, a1) -> Prepared:
+    """:class:`Prepared` terms of cases from release pose q0 to catch pose q1 (``S + (2,)``); torso
+    ``beta_rad`` broadcast against ``S``."""
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    qm = 0.5 * (q0 + q1)
+    m = armdynamics.mass_matrix(qm, arm.inertia)
+    inertia_j = np.stack([m[..., 0, 0], m[..., 1, 1]], -1)      # the other joint held
+    grav = armdynamics.gravity(qm, arm.inertia, np.asarray(beta_rad, float), arm.g_m_s2)
+    model = arm.model
+    if model.separable:       # the angle torques in one call: actuators [[0, 1], [2, 3]]
+        iso = model.angle_torque(_ACTUATORS, qm[..., None])
+    else:
+        iso = np.stack([np.stack([model.torque(2 * j + k, qm[..., j], 0.0) for k in (0, 1)], -1)
+                        for j in (0, 1)], -2)
+    return Prepared(d=q1 - q0, a0=np.asarray(a0, float), a1=np.asarray(a1, float),
+                    inertia=inertia_j, grav=grav, iso=iso, qm=qm)
+
+
+def _concentric(arm, p: Prepared, k, speed):
+    """Concentric torque of both joints in direction k (0 flexion, 1 extension) at the joint
+    speeds ``speed`` (``S + (2,)``)."""
+    model = arm.model
+    w = arm.velocity_scale * speed
+    if model.separable:
+        act = np.array([k, 2 + k])
+        f = np.maximum(0.0, (1 + model.vf_b[act] * w) / (1 + model.vf_c[act] * w))
+        return p.iso[..., k] * f
+    return np.stack([model.torque(2 * j + k, p.qm[..., j], w[..., j]) for j in (0, 1)], -1)
+
+
+def prepared_time(arm: Arm, p: Prepared, u0, u1, passes=2):
+    """:func:`approx_time` from :func:`prepare`'d cases at hand speeds ``u0`` (release) and ``u1``
+    (catch) [m/s] (broadcast against the cases' shape ``S``); both joints at once (last axis)."""
+    u0, u1 = np.asarray(u0, float)[..., None], np.asarray(u1, float)[..., None]
+    v0, v1, d = p.a0 * u0, p.a1 * u1, p.d
+    inert, g = p.inertia, p.grav
+    floor = 1e-3
+    ecc = handforce.ECCENTRIC_FACTOR
+    e_pos = np.maximum((ecc * p.iso[..., 1] + g) / inert, floor)     # braking a flexion
+    e_neg = np.maximum((ecc * p.iso[..., 0] - g) / inert, floor)     # braking an extension
+    caps = arm.speed_caps
+    cap_p, cap_n = np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]])
+    hi, lo = np.maximum(v0, v1), np.minimum(v0, v1)
+    # concentric segments: the velocity factor at half the segment's top speed (fixed point)
+    top_pos, top_neg = np.maximum(hi, 0.0), np.maximum(-lo, 0.0)
+    for k in range(passes):
+        top_pos, top_neg = np.minimum(top_pos, cap_p), np.minimum(top_neg, cap_n)
+        c_pos = np.maximum((_concentric(arm, p, 0, 0.5 * top_pos) - g) / inert, floor)
+        c_neg = np.maximum((_concentric(arm, p, 1, 0.5 * top_neg) + g) / inert, floor)
+        t, vs = _bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg)
+        if k == passes - 1:
+            break
+        # the next pass: halfway to this pass's top speeds (damped fixed point)
+        top_pos = 0.5 * (top_pos + np.maximum(np.maximum(hi, vs), 0.0))
+        top_neg = 0.5 * (top_neg + np.maximum(-np.minimum(lo, vs), 0.0))
+    t = np.where((v1 > cap_p) | (v1 < -cap_n), np.inf, t)
+    return t.max(-1)
+
+
+def catch_limit_m_s(arm: Arm, p: Prepared):
+    """The fastest hand speed [m/s] at which the catch of :func:`prepare`'d cases can be matched:
+    every joint's catch speed a_1 u within its cap (:attr:`Arm.speed_caps`, flexion for a_1 > 0,
+    extension for a_1 < 0)."""
+    caps = arm.speed_caps
+    cap = np.where(p.a1 >= 0, np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]]))
+    with np.errstate(divide="ignore"):
+        return (cap / np.abs(p.a1)).min(-1)
 
 
 def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
     """The fast recovery time [s] of many cases (``q*``, ``w*`` shape ``S + (2,)``, beta
     broadcast against ``S``; module docstring); inf where the catch asks a joint for a speed its
-    muscles cannot reach (velocity factor below 0.02).
+    muscles cannot reach (velocity factor below 0.02, :attr:`Arm.speed_caps`).
 
-    Per joint: the inertia it meets when the other joint is free, I_j = det M / M_kk (k the other
-    joint), gravity G_j and the torques at the mean pose q_m; accelerations
-    a = (T_j(q_m, omega_m) -+ G_j) / I_j with the concentric torque at the joint's mean boundary
-    speed omega_m = (|w0| + |w1|) / 2 (the velocity factor), then :func:`_bang_bang`; T = max over
-    the joints.
+    Per joint (:func:`_bang_bang`): the inertia it meets when the other joint is held,
+    I_j = M_jj, gravity G_j and the isometric torques at the mean pose
+    q_m; braking segments (the joint slowing down) at the eccentric bound, (E T_iso -+ G_j) / I_j;
+    speeding-up segments at the concentric torque with the velocity factor at half the segment's
+    top speed (a damped fixed point, ``passes`` evaluations, the top speeds held below the caps);
+    T = max over the joints.
     """
-    q0, w0, q1, w1 = (np.asarray(v, float) for v in (q0, w0, q1, w1))
-    qm = 0.5 * (q0 + q1)
-    beta = np.asarray(beta_rad, float)
-    m = armdynamics.mass_matrix(qm, arm.inertia)
-    grav = armdynamics.gravity(qm, arm.inertia, beta, arm.g_m_s2)
-    model, k = arm.model, arm.velocity_scale
-    caps = arm.speed_caps
-    out = None
-    det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
-    for j in (0, 1):
-        inertia_j = det / m[..., 1 - j, 1 - j]        # the joint's inertia, the other one free
-        wm = k * 0.5 * (np.abs(w0[..., j]) + np.abs(w1[..., j]))
-        t_up = model.torque(2 * j, qm[..., j], wm)
-        t_dn = model.torque(2 * j + 1, qm[..., j], wm)
-        a_up = np.maximum((t_up - grav[..., j]) / inertia_j, 1e-3)
-        a_dn = np.maximum((t_dn + grav[..., j]) / inertia_j, 1e-3)
-        tj = _bang_bang(q1[..., j] - q0[..., j], w0[..., j], w1[..., j], a_up, a_dn,
-                        caps[2 * j], caps[2 * j + 1])
-        out = tj if out is None else np.maximum(out, tj)
-    return out
+    p = prepare(arm, beta_rad, q0, q1, w0, w1)
+    return prepared_time(arm, p, 1.0, 1.0)

@@ -61,7 +61,7 @@ import numpy as np
 from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
-from rcmodel.model.push import stroke
+from rcmodel.model.push import recovery, stroke
 from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
@@ -118,8 +118,9 @@ class _Decisions:
         self.W = min(2 * BETA_WINDOW + 1, n_beta)
         self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
         # the dynamics recovery depends on the speed: computed per call for the scored pairs
-        self.trec = (None if t.c.recovery_rule == "dynamics"
-                     else stroke.pair_recovery(t, self.c_i, self.r_i))
+        dyn = t.c.recovery_rule == "dynamics"
+        self.trec = None if dyn else stroke.pair_recovery(t, self.c_i, self.r_i)
+        self.prep = stroke.pair_prepared(t, self.c_i, self.r_i) if dyn else None
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -180,9 +181,10 @@ class _Decisions:
         """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v``."""
         if self.trec is not None:
             return np.take_along_axis(self.trec[rows], q, 1)
-        c_i = np.take_along_axis(self.c_i[rows], q, 1)
-        r_i = np.take_along_axis(self.r_i[rows], q, 1)
-        return stroke.state_recovery(self.t, rows[:, None], c_i, r_i, v[:, None])
+        c = self.t.c
+        u = stroke.hand_speed_m_s(c, v)[:, None]
+        prep = self.prep.take((rows[:, None], q))
+        return np.maximum(c.recovery_min_s, recovery.prepared_time(c.arm, prep, u, u))
 
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
@@ -401,10 +403,11 @@ def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
     """The ``dynamics`` recovery time after a push: the hand is matched at the catch to the
     chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
     iterations from the release speed; the speed falls by ~1 % over a recovery)."""
-    t_rec = stroke.state_recovery(t, rows, c_i, r_i, v_rel)
+    prep = stroke.state_prepared(t, rows, c_i, r_i)
+    t_rec = stroke.prepared_recovery(t.c, prep, v_rel)
     for _ in range(passes - 1):
         v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
-        t_rec = stroke.state_recovery(t, rows, c_i, r_i, v_rel, v_end)
+        t_rec = stroke.prepared_recovery(t.c, prep, v_rel, v_end)
     return t_rec
 
 

@@ -59,7 +59,11 @@ import numpy as np
 from rcmodel.model.body import handforce, kinematics, strength
 from rcmodel.model.body.resistance import cycle_distance_m, energy_needed_coefficients
 from rcmodel.model.push import recovery
-from rcmodel.model.push.coasting import coast, coast_time  # noqa: F401 (part of this API)
+from rcmodel.model.push.coasting import (  # noqa: F401 (part of this API)
+    coast,
+    coast_down_time,
+    coast_time,
+)
 
 H_RAD = np.deg2rad(1.0)                                    #: node spacing of the push grid
 FINE_ALPHA_RAD = np.deg2rad(0.5 * np.arange(720))          #: nodes and midpoints
@@ -282,16 +286,36 @@ def state_recovery(t: PushTerms, pos, c_i, r_i, v_release_m_s, v_catch_m_s=None)
     :mod:`rcmodel.model.push.recovery`). Broadcasts ``pos`` against the node arrays."""
     c = t.c
     pos = np.asarray(pos)
-    q_r, q_c = t.q[pos, 2 * np.asarray(r_i)], t.q[pos, 2 * np.asarray(c_i)]
     if c.recovery_rule != "dynamics":
-        return recovery_time_s(q_r, q_c, c)
-    v_c = v_release_m_s if v_catch_m_s is None else v_catch_m_s
-    u_r = hand_speed_m_s(c, v_release_m_s)[..., None]
-    u_c = hand_speed_m_s(c, v_c)[..., None]
-    w_r = t.a[pos, 2 * np.asarray(r_i)] * u_r
-    w_c = t.a[pos, 2 * np.asarray(c_i)] * u_c
-    return recovery_time_s(q_r, q_c, c, w_release_rad_s=w_r, w_catch_rad_s=w_c,
-                           beta_rad=t.beta_rad[pos])
+        return recovery_time_s(t.q[pos, 2 * np.asarray(r_i)], t.q[pos, 2 * np.asarray(c_i)], c)
+    return prepared_recovery(c, state_prepared(t, pos, c_i, r_i), v_release_m_s, v_catch_m_s)
+
+
+def state_prepared(t: PushTerms, pos, c_i, r_i) -> recovery.Prepared:
+    """The speed-free part of the ``dynamics`` recovery from release node ``r_i`` to catch node
+    ``c_i`` of rows ``pos`` (:func:`rcmodel.model.push.recovery.prepare`; broadcast)."""
+    pos, c_i, r_i = np.asarray(pos), 2 * np.asarray(c_i), 2 * np.asarray(r_i)
+    return recovery.prepare(t.c.arm, t.beta_rad[pos], t.q[pos, r_i], t.q[pos, c_i], t.a[pos, r_i],
+                            t.a[pos, c_i])
+
+
+def prepared_recovery(c: Constants, prep: recovery.Prepared, v_release_m_s, v_catch_m_s=None):
+    """The ``dynamics`` recovery time [s] of :func:`state_prepared` cases at chair speeds ``v``
+    at release and catch (default: the release speed), with the user's floor.
+
+    A catch faster than the arm can match (:func:`rcmodel.model.push.recovery.catch_limit_m_s`)
+    waits: the hand catches when the coasting chair has slowed to the fastest matchable speed,
+    T = max(T_arm, the coasting time down to it).
+    """
+    v_r = np.asarray(v_release_m_s, float)
+    v_c = v_r if v_catch_m_s is None else np.asarray(v_catch_m_s, float)
+    k = c.rim_radius_m / c.wheel_radius_m
+    v_lim = recovery.catch_limit_m_s(c.arm, prep) / k
+    wait = v_c > v_lim
+    v_c = np.where(wait, v_lim, v_c)
+    t = recovery.prepared_time(c.arm, prep, hand_speed_m_s(c, v_r), hand_speed_m_s(c, v_c))
+    t_wait = coast_down_time(v_r, v_c, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
+    return np.maximum(c.recovery_min_s, np.where(wait, np.maximum(t, t_wait), t))
 
 
 # ------------------------------------------------------------------------------------------
@@ -457,6 +481,14 @@ def _node_view(t: PushTerms) -> PushTerms:
     return view
 
 
+def pair_prepared(t: PushTerms, c_i, r_i, rows=None) -> recovery.Prepared:
+    """The speed-free part of the ``dynamics`` recovery of candidate pairs (P, Q) of rows
+    ``rows`` (default all) (:func:`rcmodel.model.push.recovery.prepare`)."""
+    rows = np.arange(t.q.shape[0])[:, None] if rows is None else np.asarray(rows)[:, None]
+    return recovery.prepare(t.c.arm, t.beta_rad[rows], t.q[rows, 2 * r_i], t.q[rows, 2 * c_i],
+                            t.a[rows, 2 * r_i], t.a[rows, 2 * c_i])
+
+
 def pair_recovery(t: PushTerms, c_i, r_i, v_m_s=None):
     """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
     ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
@@ -477,12 +509,8 @@ class _Balance:
         if not keep.any():
             keep[:1] = True
         self.c_i, self.r_i, self.ok = c_i[:, keep], r_i[:, keep], ok[:, keep]
-        if t.c.recovery_rule == "dynamics":     # speed-dependent: the boundary states per pair
-            rows = np.arange(t.q.shape[0])[:, None]
-            self.t_rec = None
-            self.q_r, self.q_c = t.q[rows, 2 * self.r_i], t.q[rows, 2 * self.c_i]
-            self.a_r, self.a_c = t.a[rows, 2 * self.r_i], t.a[rows, 2 * self.c_i]
-            self.beta = t.beta_rad[:, None]
+        if t.c.recovery_rule == "dynamics":     # speed-dependent: the speed-free part per pair
+            self.t_rec, self.prep = None, pair_prepared(t, self.c_i, self.r_i)
         else:
             self.t_rec = pair_recovery(t, self.c_i, self.r_i)
         self.dist0 = t.c.wheel_radius_m * (self.r_i - self.c_i) * H_RAD
@@ -504,17 +532,18 @@ class _Balance:
                             rc=(self.rc[0][idx], self.rc[1][idx]),
                             **{k: self.__dict__[k][idx] for k in _Balance._ROWS
                                if self.__dict__.get(k) is not None})
+        if self.t_rec is None:
+            new.prep = self.prep.take(idx)
         return new
 
-    _ROWS = ("c_i", "r_i", "ok", "t_rec", "dist0", "q_r", "q_c", "a_r", "a_c", "beta")
+    _ROWS = ("c_i", "r_i", "ok", "t_rec", "dist0")
 
     def recovery(self, v):
         """Recovery time of every pair at chair speed v (P,) [s]."""
         if self.t_rec is not None:
             return self.t_rec
-        u = hand_speed_m_s(self.c, v)[:, None, None]
-        return recovery_time_s(self.q_r, self.q_c, self.c, w_release_rad_s=self.a_r * u,
-                               w_catch_rad_s=self.a_c * u, beta_rad=self.beta)
+        u = hand_speed_m_s(self.c, v)[:, None]
+        return np.maximum(self.c.recovery_min_s, recovery.prepared_time(self.c.arm, self.prep, u, u))
 
     def __call__(self, v):
         c = self.c
@@ -574,7 +603,7 @@ def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_i
             cur_balance = balance.rows(cur)
         m = live[cur]
         lo_, hi_, gl, gh, sd = lo[cur], hi[cur], g_lo[cur], g_hi[cur], side[cur]
-        with np.errstate(invalid="ignore", divide="ignore"):
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             x = hi_ - gh * (hi_ - lo_) / (gh - gl)
         x = np.where((x > lo_) & (x < hi_), x, 0.5 * (lo_ + hi_))
         g = cur_balance(x).max(1, initial=-np.inf)

@@ -1,0 +1,138 @@
+"""The push model's rhythm against measurement, and the recovery approximation's measured error.
+
+:func:`rhythm_table` sets the push-recovery model's rhythm (push frequency, push and recovery
+times, relative push time, arc, catch and release, the hand's speed at the catch, joint speeds)
+at cruising (the seat's shoulder) and through the 100 m (the seat's pelvis, the last complete
+push) beside the measured values of ``data/reference/propulsion_cycle.csv``
+(:mod:`rcmodel.studies.cycle_validation`). The recovery comes from the arm's dynamics
+(:mod:`rcmodel.model.push.recovery`); whatever it gives is shown, in or out of the measured band.
+
+:func:`approximation_error` solves the minimum-time recovery in full (collocation) and by the closed
+form on a set of cases (catch and release across the reach window, two chair speeds, three
+shoulders) and returns both with their ratio.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from rcmodel.model.body.kinematics import travel_angle_deg
+from rcmodel.studies import cycle_validation
+
+#: (label, model key, measured quantity in propulsion_cycle.csv or None, unit)
+ROWS = (
+    ("push frequency", "push_frequency_hz", "push_frequency_hz", "Hz"),
+    ("push time", "push_time_s", "push_time_s", "s"),
+    ("recovery time", "recovery_time_s", "recovery_time_s", "s"),
+    ("relative push time", "relative_push_time", "relative_push_time", "-"),
+    ("contact arc", "contact_arc_deg", "contact_arc_deg", "deg"),
+    ("catch, from the top along the hand's travel", "catch_deg", "catch_deg", "deg"),
+    ("release, from the top along the hand's travel", "release_deg", "release_deg", "deg"),
+    ("hand speed at the catch, chair frame", "hand_speed_catch_m_s", None, "m/s"),
+    ("peak shoulder speed, push", "peak_shoulder_speed_push_deg_s",
+     "peak_shoulder_speed_push_deg_s", "deg/s"),
+    ("peak elbow speed, push", "peak_elbow_speed_push_deg_s", "peak_elbow_speed_push_deg_s",
+     "deg/s"),
+)
+#: Hand speed at contact measured by Lewis et al. 2018 (posture-recovery.md sec. 3; frame and
+#: chair speed not stated): 7.2-9.3 m/s.
+HAND_SPEED_CONTACT_M_S = (7.2, 9.3)
+
+
+def _cruising(setup, params):
+    from rcmodel.model.push import cruise
+
+    x, y = setup.seat.shoulder_mm
+    r = cruise.cruise(setup, params, x / 1000, y / 1000).at()
+    return {"push_frequency_hz": r["push_frequency_hz"], "push_time_s": r["push_time_s"],
+            "recovery_time_s": r["recovery_time_s"], "relative_push_time": r["relative_push_time"],
+            "contact_arc_deg": r["contact_arc_deg"],
+            "catch_deg": float(travel_angle_deg(r["catch_deg"])),
+            "release_deg": float(travel_angle_deg(r["release_deg"])),
+            "hand_speed_catch_m_s": r["hand_speed_catch_m_s"],
+            "peak_shoulder_speed_push_deg_s": r["peak_joint_speed_deg_s"]["shoulder"],
+            "peak_elbow_speed_push_deg_s": r["peak_joint_speed_deg_s"]["elbow"],
+            "v_mean_m_s": r["v_mean_m_s"]}
+
+
+def _sprint(setup, params):
+    from rcmodel.model.push import sprint as push_sprint
+
+    x, y = setup.seat.pelvis_mm
+    res = push_sprint.simulate(setup, params, x / 1000, y / 1000)
+    if not res.ok:
+        return {}
+    p = res.pushes.iloc[-2] if len(res.pushes) > 1 else res.pushes.iloc[-1]
+    return {"push_frequency_hz": p["push_frequency_hz"], "push_time_s": p["push_time_s"],
+            "recovery_time_s": p["recovery_time_s"], "relative_push_time": p["relative_push_time"],
+            "contact_arc_deg": p["contact_arc_deg"],
+            "catch_deg": float(travel_angle_deg(p["catch_deg"])),
+            "release_deg": float(travel_angle_deg(p["release_deg"])),
+            "hand_speed_catch_m_s": p["hand_speed_catch_m_s"],
+            "t_100m_s": res.summary["t_100m_s"], "v_max_m_s": res.summary["v_max_m_s"]}
+
+
+def _measured_text(r) -> str:
+    """value ± SD, value (low–high) or the single value of one measured row."""
+    lo, hi = cycle_validation.spread_bounds(r)
+    if np.isfinite(r["sd"]):
+        return f"{r['value']:g} ± {r['sd']:g}"
+    return f"{r['value']:g} ({lo:.3g}–{hi:.3g})" if np.isfinite(r["low"]) else f"{r['value']:g}"
+
+
+def rhythm_table(setup=None, params=None) -> pd.DataFrame:
+    """One row per quantity: the model at cruising and in the 100 m, and the measured value(s)."""
+    from rcmodel.inputs.config import load
+
+    if setup is None or params is None:
+        setup, params = load()
+    cr, sp = _cruising(setup, params), _sprint(setup, params)
+    df = cycle_validation.propulsion_cycle()
+    rows = []
+    for label, key, meas, unit in ROWS:
+        if meas is None:
+            lo, hi = HAND_SPEED_CONTACT_M_S
+            text, src = f"{lo:g}–{hi:g} (frame not stated)", "Lewis et al. 2018 (A)"
+        else:
+            m = cycle_validation.measured(meas, df)
+            text = "; ".join(_measured_text(r) for _, r in m.iterrows()) or "not found"
+            src = ", ".join(sorted(set(m["source_key"] + " (" + m["certainty"] + ")")))
+        rows.append({"quantity": label, "unit": unit, "model, cruising": cr.get(key, np.nan),
+                     "model, 100 m (last push)": sp.get(key, np.nan), "measured": text,
+                     "source": src})
+    return pd.DataFrame(rows)
+
+
+def approximation_error(setup=None, params=None, *, shoulders_mm=((80, 332), (0, 360), (120, 300)),
+                        speeds_m_s=(4.0, 7.0), fractions=((0.2, 0.5), (0.3, 0.7), (0.4, 0.6),
+                                                          (0.5, 0.9))) -> pd.DataFrame:
+    """Full (collocation) and approximate recovery times on a set of cases: catch and release at
+    fractions of each shoulder's reach window, at each chair speed, matched catch. Cases the
+    approximation finds infeasible (a catch speed no joint can reach) are kept with NaN."""
+    from rcmodel.inputs.config import load
+    from rcmodel.model.push import recovery, stroke
+
+    if setup is None or params is None:
+        setup, params = load()
+    beta = np.deg2rad(setup.seat.torso_deg)
+    rows = []
+    for x, y in shoulders_mm:
+        t = stroke.terms(setup, params, x / 1000, y / 1000)
+        arm = recovery.arm_for(setup, params, t.model)
+        n = int(t.n_nodes[0])
+        for v in speeds_m_s:
+            u = float(stroke.hand_speed_m_s(t.c, v))
+            for fc, fr in fractions:
+                ci, ri = int(fc * (n - 1)), int(fr * (n - 1))
+                q0, q1 = t.q[0, 2 * ri], t.q[0, 2 * ci]
+                w0, w1 = t.a[0, 2 * ri] * u, t.a[0, 2 * ci] * u
+                ta = float(recovery.approx_time(arm, beta, q0, w0, q1, w1))
+                tf, ok = np.nan, False
+                if np.isfinite(ta):
+                    sol = recovery.solve(arm, beta, q0, w0, q1, w1, check=False)
+                    tf, ok = sol.time_s, sol.success
+                rows.append({"shoulder_mm": (x, y), "speed_m_s": v, "catch_node": ci,
+                             "release_node": ri, "approx_s": ta, "full_s": tf, "converged": ok,
+                             "ratio": ta / tf if ok else np.nan})
+    return pd.DataFrame(rows)
