@@ -160,15 +160,24 @@ def test_no_import_cycle():
             visit(m)
 
 
+def _fallback(handler) -> bool:
+    """An ``except ImportError:`` block: what it binds is the optional import's stand-in."""
+    names = handler.type.elts if isinstance(handler.type, ast.Tuple) else [handler.type]
+    return any(isinstance(n, ast.Name) and n.id in ("ImportError", "ModuleNotFoundError")
+               for n in names)
+
+
 def _module_level(body):
-    """Statements run at import time: the body and what if/try/with blocks at that level hold."""
+    """Statements run at import time: the body and what if/try/with blocks at that level hold
+    (not an ``except ImportError:`` block's stand-in for an optional import)."""
     for node in body:
         yield node
         for field in ("body", "orelse", "finalbody"):
             if isinstance(node, (ast.If, ast.Try, ast.With)):
                 yield from _module_level(getattr(node, field, []))
         for handler in getattr(node, "handlers", []):
-            yield from _module_level(handler.body)
+            if not _fallback(handler):
+                yield from _module_level(handler.body)
 
 
 def _shadowed_imports(source: str) -> list[str]:
@@ -201,7 +210,9 @@ def test_shadow_check_catches_a_module_shadowed_by_a_function():
            "def search():\n    return screen()\n")
     assert _shadowed_imports(bug) == ["search: imported on line 1, bound again on line 5"]
     assert _shadowed_imports("import numpy as np\nnp = None\n")
-    assert _shadowed_imports("try:\n    import yaml\nexcept ImportError:\n    yaml = None\n")
+    assert _shadowed_imports("try:\n    import yaml\nexcept OSError:\n    yaml = None\n")
+    # an optional import's stand-in is not a shadow
+    assert not _shadowed_imports("try:\n    import fcntl\nexcept ImportError:\n    fcntl = None\n")
     fixed = bug.replace("import search", "import search as model_search")
     assert not _shadowed_imports(fixed.replace("search.Q", "model_search.Q"))
 
@@ -311,3 +322,91 @@ def test_notebook_types_no_paper_number(path):
             if m:
                 bad.append(f"cell {i}: {m.group(0)!r} in {line.strip()[:80]!r}")
     assert not bad, f"{path.name}: " + "; ".join(bad)
+
+
+#: The pages whose code is only calls: one study, one loop that glues its texts, its figures and
+#: tables. The reproduction and sensitivity pages still glue texts from several studies, in more
+#: than one loop, and the seat page reads the athletes folder itself; the interactive page belongs
+#: to the widgets.
+THIN_PAGES = ("beyond.ipynb", "energy.ipynb", "energy_map.ipynb", "methods.ipynb", "sprint.ipynb",
+              "validation.ipynb", "workspace.ipynb")
+#: What a thin page imports: the studies, the figures and the paper's numbers; no model, no
+#: inputs, no numpy or math to derive a number with.
+THIN_IMPORTS = ("rcmodel.studies", "rcmodel.figures", "rcmodel.paper")
+#: Builtins that derive a number.
+DERIVING = {"round", "min", "max", "sum", "abs", "int", "float", "len", "sorted"}
+
+
+def _is_glue(node) -> bool:
+    return isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "glue"
+
+
+def _thin_page_problems(sources: list[str]) -> list[str]:
+    """Why a page's code cells are not thin (empty if they are).
+
+    Every ``glue()`` is the one statement of the page's one loop over a study's texts
+    (``for key, text in ....items():``); no cell does arithmetic, formats a number (an f-string
+    format spec), calls a deriving builtin or imports anything but :data:`THIN_IMPORTS`.
+    """
+    bad, loops, glues = [], 0, 0
+    for i, source in enumerate(sources):
+        tree = ast.parse(_python(source))
+        in_loop = set()
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.For) and isinstance(node.iter, ast.Call)
+                    and isinstance(node.iter.func, ast.Attribute) and node.iter.func.attr == "items"
+                    and len(node.body) == 1 and isinstance(node.body[0], ast.Expr)
+                    and _is_glue(node.body[0].value)):
+                loops += 1
+                in_loop.add(id(node.body[0].value))
+        for node in ast.walk(tree):
+            if _is_glue(node):
+                glues += 1
+                if id(node) not in in_loop:
+                    bad.append(f"cell {i}: glue() outside the page's loop: {ast.unparse(node)[:60]}")
+            elif isinstance(node, (ast.BinOp, ast.AugAssign)):
+                bad.append(f"cell {i}: arithmetic {ast.unparse(node)[:60]}")
+            elif isinstance(node, ast.FormattedValue) and node.format_spec is not None:
+                bad.append(f"cell {i}: a number formatted in the page: {ast.unparse(node)[:60]}")
+            elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                  and node.func.id in DERIVING):
+                bad.append(f"cell {i}: {node.func.id}() derives a number in the page")
+            elif isinstance(node, (ast.Import, ast.ImportFrom)):
+                base = node.module if isinstance(node, ast.ImportFrom) else ""
+                names = [f"{base}.{a.name}" if base else a.name for a in node.names]
+                bad += [f"cell {i}: imports {n}" for n in names
+                        if not n.startswith(tuple(m + suffix for m in THIN_IMPORTS for suffix in ".="))
+                        and n not in THIN_IMPORTS]
+    if (loops, glues) != (1, 1):
+        bad.append(f"{glues} glue() calls in {loops} glue loops (one loop over a study's texts)")
+    return bad
+
+
+def test_thin_page_check_catches_inline_derivations():
+    """Guards the check itself, on the patterns the older pages held (issue 22)."""
+    head = ("from rcmodel import paper\nfrom rcmodel.studies import energy\n"
+            "from rcmodel.figures import glue\ntexts = {**paper.text(), **energy.texts(energy.study())}\n"
+            "for key, text in texts.items():\n    glue(key, text, display=False)")
+    assert _thin_page_problems([head, "figures.energy_vs_alpha(study.at_vmax)"]) == []
+    hand = 'glue("hand_speed", f"{v * chair.rim_radius_m / chair.wheel_radius_m:.2f}", display=False)'
+    found = _thin_page_problems([head, hand])
+    assert any("outside the page's loop" in p for p in found)
+    assert any("arithmetic" in p for p in found) and any("formatted" in p for p in found)
+    assert any("2 glue() calls" in p for p in found)
+    ceil = "import math\nn = math.ceil(L / cycle_m)"
+    assert {"cell 1: imports math", "cell 1: arithmetic L / cycle_m"} <= set(
+        _thin_page_problems([head, ceil]))
+    model = "from rcmodel.model.paper import longdist\nv = round(longdist.max_speed(s, p, x, y).v_max_m_s, 2)"
+    assert {"cell 1: imports rcmodel.model.paper.longdist", "cell 1: round() derives a number in the page"} \
+        <= set(_thin_page_problems([head, model]))
+    two_loops = head + "\nfor key, text in shoulder.texts(s).items():\n    glue(key, text, display=False)"
+    assert _thin_page_problems([two_loops]) == [
+        "2 glue() calls in 2 glue loops (one loop over a study's texts)"]
+
+
+@pytest.mark.parametrize("name", THIN_PAGES)
+def test_page_is_thin(name):
+    """Guards thin pages: a study computes and words every number once; the page shows it."""
+    sources = ["".join(c["source"]) for c in _cells(BOOK / name) if c["cell_type"] == "code"]
+    problems = _thin_page_problems(sources)
+    assert not problems, f"{name}: " + "; ".join(problems)
