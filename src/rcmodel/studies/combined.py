@@ -28,7 +28,7 @@ doubled, and Samozino's drag area is one value of the fitted drag area. They cha
 values, not the score.
 
 Run it with ``rcmodel calibrate --search``: the two screens take about two minutes on two cores
-and each recalibration one to several more (``--search-top 1``: 2.5 min; the committed
+and each recalibration half a minute to several more (``--search-top 1``: 2.5 min; the committed
 ``--search-top 5`` record: 34 min, its ``seconds``). It writes
 ``data/reference/combined_search.json`` (every stage, the command that made it) and
 ``data/parameters/paper-like.yaml`` (the best recalibrated combination, with its provenance).
