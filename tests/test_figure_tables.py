@@ -42,3 +42,16 @@ def test_wide_markdown_tables_are_split_with_the_first_column_repeated():
         assert first.startswith("| Athlete |") and first.count("|") - 1 <= markdown.MAX_TABLE_COLUMNS
     assert markdown.md_tables(head[:4], [["Ann", "1", "2", "3"]]) == markdown.md_table(
         head[:4], [["Ann", "1", "2", "3"]])
+
+
+def test_titles_start_below_the_modebar_and_long_ones_wrap():
+    from rcmodel.figures import renderer
+
+    title = "Sprint from the optimal pelvis (500, 183) mm against the published races of 2021 and 2024"
+    out = renderer.clear_of_the_modebar({"title": {"text": title}, "height": 600, "margin": {"t": 40}})
+    t = out["title"]
+    assert t["yref"] == "container" and t["yanchor"] == "top" and t["xanchor"] == "left"
+    assert abs((1 - t["y"]) * 600 - renderer.MODEBAR_PX) < 1e-9  # its top edge under the strip
+    assert "<br>" in t["text"] and max(len(s) for s in t["text"].split("<br>")) <= renderer.TITLE_CHARS
+    assert out["margin"]["t"] >= renderer.MODEBAR_PX + 2 * 22  # two lines fit above the plot
+    assert renderer.clear_of_the_modebar({"height": 300}) == {"height": 300}  # no title: unchanged

@@ -13,7 +13,9 @@ two representations in the cell output:
 * ``application/vnd.plotly.v1+json``: the figure as JSON. JupyterLab, Binder, VS Code and Voila
   render this one; nbval compares it deterministically.
 * ``text/html``: a lean ``<div class="plotly-graph-div">`` plus the ``Plotly.newPlot`` call, with
-  **no** copy of plotly.js and **no** MathJax ``<script>`` from a CDN. myst-nb has no renderer for
+  **no** copy of plotly.js and **no** MathJax ``<script>`` from a CDN. Its title is placed by
+  :func:`clear_of_the_modebar` (below the toolbar's strip, left-aligned, wrapped when long) and its
+  toolbar has four tools (:data:`MODEBAR_CONFIG`). myst-nb has no renderer for
   the plotly MIME type (it skips it with ``mystnb.unknown_mime_type``), so the book page uses this
   HTML. plotly.js itself is written once per site to ``_static/plotly.min.js`` by the local Sphinx
   extension ``book/_ext/rcmodel_book.py``, from the installed plotly package, so the JS and Python
@@ -58,6 +60,45 @@ MODEBAR_CONFIG = {"displaylogo": False,
                                              "hoverClosestCartesian", "hoverCompareCartesian"]}
 
 
+#: Height of the modebar's strip at the top of a figure [px]: a title starts below it.
+MODEBAR_PX = 34
+#: Characters of a title line before it is wrapped (a ~750 px content column at 17 px type).
+TITLE_CHARS = 72
+_TITLE_LINE_PX = 22
+
+
+def _wrap(text: str, width: int = TITLE_CHARS) -> str:
+    """A long title on two lines at a space (a title with a ``<br>`` is left as it is)."""
+    if "<br" in text or len(text) <= width:
+        return text
+    cut = text.rfind(" ", 0, width)
+    return text if cut <= 0 else text[:cut] + "<br>" + text[cut + 1:]
+
+
+def clear_of_the_modebar(layout: dict) -> dict:
+    """Place a figure's title where a reader can read it: below the modebar's strip (plotly.js
+    draws the toolbar over the top of the figure on hover), left-aligned, wrapped when long, with
+    a top margin that holds it. Figures keep their other layout; one without a title is unchanged.
+    """
+    title = layout.get("title")
+    if isinstance(title, str):
+        title = {"text": title}
+    if not isinstance(title, dict) or not str(title.get("text") or "").strip():
+        return layout
+    text = _wrap(str(title["text"]))
+    lines = text.count("<br") + 1
+    height = float(layout.get("height") or 525)
+    title = {**title, "text": text, "x": 0.0, "xref": "paper", "xanchor": "left",
+             "y": 1 - MODEBAR_PX / height, "yref": "container", "yanchor": "top"}
+    # subplot titles sit just above the plots, inside the top margin: room for them too
+    above = any(a.get("yref") == "paper" and float(a.get("y") or 0) >= 0.98
+                and a.get("yanchor") == "bottom" for a in layout.get("annotations") or [])
+    margin = dict(layout.get("margin") or {})
+    margin["t"] = max(float(margin.get("t", 100)),
+                      MODEBAR_PX + _TITLE_LINE_PX * (lines + above) + 14)
+    return {**layout, "title": title, "margin": margin}
+
+
 class LeanHtmlRenderer(HtmlRenderer):
     """``text/html`` renderer: the figure div and its ``Plotly.newPlot`` call, nothing else.
 
@@ -77,6 +118,7 @@ class LeanHtmlRenderer(HtmlRenderer):
         )
 
     def to_mimebundle(self, fig_dict):
+        fig_dict = {**fig_dict, "layout": clear_of_the_modebar(dict(fig_dict.get("layout") or {}))}
         digest = hashlib.sha1(
             json.dumps(fig_dict, sort_keys=True, default=str).encode()
         ).hexdigest()[:10]
