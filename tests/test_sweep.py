@@ -58,8 +58,9 @@ def squad(tmp_path_factory):
     good_b = athlete_file(root, "jose", SAFE_NAME, **{"chair.pushrim_diameter_mm": 370})
     bad = athlete_file(root, "bad", "Bad file", **{"chair.mass_kg": 90})
     out = root / "out"
+    # --no-progress: on a loaded machine a sweep past 30 s prints a progress line to a log
     run = rcmodel("sweep", good_a.name, bad.name, good_b.name, "--out", out, "--jobs", 2,
-                  "--quick", cwd=root)
+                  "--quick", "--no-progress", cwd=root)
     return {"root": root, "out": out, "run": run, "files": (good_a, good_b, bad),
             "snapshot": snapshot(out)}
 
@@ -77,7 +78,8 @@ def test_two_good_one_bad_gives_two_reports_one_error_line_exit_1(squad):
     assert "bad.yaml" in lines[0] and "chair.mass_kg" in lines[0] and "90" in lines[0]
     assert "allowed range 3 to 40 kg" in lines[0]
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["alice-t53.ipynb", "alice-t53.json", "index.md", "jose-t54-sprinter.ipynb",
+    assert names == ["alice-t53.inputs.json", "alice-t53.ipynb", "alice-t53.json", "index.md",
+                     "jose-t54-sprinter.inputs.json", "jose-t54-sprinter.ipynb",
                      "jose-t54-sprinter.json", "summary.csv"]
 
 

@@ -224,7 +224,8 @@ def test_rerun_is_byte_identical_notebooks_included(two_runs):
         assert run.returncode == 0, run.stderr
     assert two_runs["before"] == two_runs["after"]
     eve = names.slugify(EVE)
-    assert sorted(two_runs["after"]) == ["alice.ipynb", "alice.json", f"{eve}.ipynb", f"{eve}.json",
+    assert sorted(two_runs["after"]) == ["alice.inputs.json", "alice.ipynb", "alice.json",
+                                         f"{eve}.inputs.json", f"{eve}.ipynb", f"{eve}.json",
                                          "index.md", "summary.csv"]
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
+from rcmodel.apps.outlock import LOCK_NAME
 from rcmodel.inputs.config import DEFAULT_ATHLETE
 from rcmodel.report import notebook
 from test_sweep import athlete_file, snapshot
@@ -93,7 +94,7 @@ def test_workers_and_kernels_die_with_the_sweep_and_a_rerun_recovers(tmp_path, s
     assert len(list(tmp_path.glob("started-*"))) == 2
     family = _descendants(proc.pid)
     assert len(family) >= 4  # two workers, two kernels
-    before = snapshot(out)
+    before = {k: v for k, v in snapshot(out).items() if k != LOCK_NAME}
     proc.send_signal(sig)
     proc.wait(timeout=60)
     deadline = time.monotonic() + 30
@@ -101,8 +102,12 @@ def test_workers_and_kernels_die_with_the_sweep_and_a_rerun_recovers(tmp_path, s
         time.sleep(0.2)
     assert not _alive(family), "workers or kernels outlived the sweep"
     time.sleep(1)
-    assert snapshot(out) == before and not (tmp_path / "late.marker").exists()
-    assert not [p for p in out.iterdir() if p.name.startswith(".")]   # no temporary file left
+    after = snapshot(out)
+    # a SIGKILL leaves the sweep's lock file (its lock died with it); SIGTERM and SIGINT remove it
+    assert (LOCK_NAME in after) == (sig == signal.SIGKILL)
+    assert {k: v for k, v in after.items() if k != LOCK_NAME} == before
+    assert not (tmp_path / "late.marker").exists()
+    assert not [p for p in out.iterdir() if p.name.startswith(".") and p.name != LOCK_NAME]
     if sig != signal.SIGKILL:
         return   # the rerun below once, after the signal that leaves no chance to clean up
     rerun = rcmodel("sweep", "a.yaml", "b.yaml", "--out", out, "--jobs", 2, "--quick",
@@ -110,7 +115,7 @@ def test_workers_and_kernels_die_with_the_sweep_and_a_rerun_recovers(tmp_path, s
     assert rerun.returncode == 0, rerun.stderr
     assert {"a.ipynb", "a.json", "b.ipynb", "b.json", "index.md", "summary.csv"} <= set(
         p.name for p in out.iterdir())
-    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]   # the stale lock taken over
 
 
 @pytest.mark.slow

@@ -146,8 +146,13 @@ class DaskExecutor:
 
         futures = self.client.map(task, payloads, pure=False)
         which = {f.key: p for f, p in zip(futures, payloads, strict=True)}
+        # the futures still pending, by key: a finished one is dropped at once, so that the cluster
+        # forgets its result (a report's texts) instead of holding every result to the end
+        pending = {f.key: f for f in futures}
+        done = as_completed(futures)
+        del futures
         try:
-            for fut in as_completed(futures):
+            for fut in done:
                 try:
                     outcome = fut.result()
                 except Exception as exc:
@@ -155,6 +160,8 @@ class DaskExecutor:
                         raise
                     outcome = on_error(which[fut.key], exc)
                 which.pop(fut.key)
+                pending.pop(fut.key).release()
+                del fut
                 yield outcome
         except Exception as exc:  # the cluster itself failed (connection lost, ...)
             if on_error is None:
@@ -162,7 +169,7 @@ class DaskExecutor:
             for payload in list(which.values()):
                 yield on_error(payload, exc)
         finally:
-            self.client.cancel(futures)
+            self.client.cancel(list(pending.values()))
             self.client.run(_shutdown_kernel)  # no idle report kernel left on the workers
 
     def close(self) -> None:

@@ -21,8 +21,17 @@ How a run works
    figures and shows the numbers), checks that the notebook handed the same result back, titles
    and normalises the notebook (:mod:`rcmodel.report.notebook`), and returns the two files' texts.
 4. The sweep (the client) writes each athlete's two files atomically (:func:`rcmodel.io.commit_files`)
-   as they come back, then the summary. A failed, timed-out or interrupted run (SIGINT, SIGTERM)
-   leaves no partial file and never replaces a previous good report; workers never write.
+   as they come back, with their inputs file (:mod:`rcmodel.apps.resume`), then the summary. A
+   failed, timed-out or interrupted run (SIGINT, SIGTERM) leaves no partial file and never
+   replaces a previous good report; workers never write. A report kernel that dies or hangs is
+   retried once in a fresh kernel (:func:`rcmodel.report.kernel.run`), then that athlete fails.
+
+One folder, one truth: a sweep holds a lock on its ``--out`` folder while it runs
+(:mod:`rcmodel.apps.outlock`; a second sweep there is one line and exit 2, naming the holder), and
+``summary.csv`` and ``index.md`` list every report in the folder, whichever sweep wrote it. With
+``--resume`` an athlete whose report's inputs are unchanged keeps its report, not computed again
+and its files untouched. A progress line on stderr (:mod:`rcmodel.apps.progress`) says how many
+runs are done, failed and reused, and when the sweep should end.
 
 Reruns are byte-identical (canonical JSON, normalised notebooks) and no output holds a machine
 path: the kernel runs in ``DIR``, and the report names the athlete file relative to it.
@@ -51,7 +60,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rcmodel import __version__
-from rcmodel.apps import executors
+from rcmodel.apps import executors, outlock
+from rcmodel.apps import resume as reuse
+from rcmodel.apps.progress import Progress
 from rcmodel.errors import InputError, one_line
 from rcmodel.inputs import origins, safeyaml
 from rcmodel.inputs.config import PARAMETERS_DIR, Params, Setup
@@ -96,6 +107,7 @@ class SweepReport:
     jobs: list[Job]
     outcomes: list[Outcome]
     written: list[Path]
+    reused: int = 0                 # reports kept by --resume (inputs unchanged)
 
     @property
     def failed(self) -> list[Outcome]:
@@ -207,6 +219,8 @@ def _failure_message(job: Job, exc: BaseException) -> str:
     from nbclient.exceptions import CellExecutionError
 
     kind = type(exc).__name__
+    if isinstance(exc, kernel.KernelFault):
+        return f"{job.file}: report failed: {one_line(exc)}"
     if "Timeout" in kind or isinstance(exc, TimeoutError):
         return f"{job.file}: report timed out ({kind}: {one_line(exc)})"
     if isinstance(exc, CellExecutionError):
@@ -279,28 +293,15 @@ def _lost(payload, exc) -> Outcome:
 # ----------------------------------------------------------------------------------------------
 
 
-def _progress(total: int, enabled: bool, desc: str):
-    from tqdm import tqdm
-
-    return tqdm(total=total, file=sys.stderr, disable=None if enabled else True, desc=desc,
-                unit="run", dynamic_ncols=True, leave=False)
-
-
-def _say(line: str) -> None:
-    from tqdm import tqdm
-
-    tqdm.write(line, file=sys.stderr)
-
-
 def run(files: list[str], out_dir: str | Path, *, jobs: int = 1, params: str | None = None,
         quick: bool = False, grids: list[str] | None = None, timeout_s: float = DEFAULT_TIMEOUT_S,
         template: str | Path | None = None, progress: bool = True, scheduler: str | None = None,
-        model: str = "both", prog: str = "rcmodel sweep") -> SweepReport:
+        model: str = "both", prog: str = "rcmodel sweep", resume: bool = False) -> SweepReport:
     """Run a sweep (see the module docstring); failures are printed as one line each on stderr.
 
     Raises :class:`InputError` for bad arguments of the sweep (``--out``, ``--jobs``, parameter
-    set, grid, template, scheduler); nothing about one athlete raises: it is reported and the
-    others go on.
+    set, grid, template, scheduler, an ``--out`` folder another sweep holds); nothing about one
+    athlete raises: it is reported and the others go on.
     """
     if jobs < 1:
         raise InputError(f"--jobs = {jobs}: allowed 1 or more")
@@ -310,33 +311,53 @@ def run(files: list[str], out_dir: str | Path, *, jobs: int = 1, params: str | N
     parsed = parse_grids(list(grids or []))
     if parsed:  # a value outside a field's range is a bad argument, whatever the athlete
         check_values(parsed)
+    if parsed and resume:
+        raise InputError("--resume: applies to athlete reports, not to --grid")
     tpl = None if parsed else _check_template(template)
     # the executor first: an unreachable scheduler then leaves no --out folder behind
     executor = executors.make_executor(jobs, scheduler)
     try:
         out = check_out_dir(out_dir)
-    except InputError:
+        lock = outlock.acquire(out)
+    except (InputError, OSError):
         executors.close(executor)
         raise
+    try:
+        return _run_locked(files, out, p, params, parsed, tpl, executor=executor, quick=quick,
+                           timeout_s=timeout_s, progress=progress, model=model, prog=prog,
+                           resume=resume)
+    finally:
+        lock.release()
+
+
+def _run_locked(files, out, p, params, parsed, tpl, *, executor, quick, timeout_s, progress, model,
+                prog, resume) -> SweepReport:
+    """The sweep once its folder is locked (:func:`run`)."""
+    say = Progress(0, enabled=False).say   # notes before the progress line
     all_jobs = prepare_jobs(list(files), p)
     for j in all_jobs:  # nothing silent: the fields a file leaves to the paper's dataset
         note = origins.defaults_note(j.setup, j.file) if j.setup is not None else None
         if note:
-            _say(f"{prog}: note: {note}")
+            say(f"{prog}: note: {note}")
     if parsed:
         return _run_grid(all_jobs, out, parsed, p, executor=executor, quick=quick,
                          progress=progress, prog=prog, model=model)
     kw = {"params": p, "params_arg": _params_argument(params, out), "quick": quick,
           "timeout_s": timeout_s, "template": tpl, "out_dir": out.resolve(), "model": model}
     try:
-        return _run_reports(all_jobs, out, p, kw, executor=executor, progress=progress, prog=prog)
+        return _run_reports(all_jobs, out, p, kw, executor=executor, progress=progress, prog=prog,
+                            resume=resume)
     finally:
         kernel.shutdown()  # the kernel of a --jobs 1 run (workers stop theirs when they end)
 
 
-def _commit(out: Path, outcome: Outcome, job: Job) -> list[Path]:
-    """Write one athlete's files; a failure to write is that athlete's failure."""
+def _commit(out: Path, outcome: Outcome, job: Job, record: dict | None = None) -> list[Path]:
+    """Write one athlete's files (its inputs file, for ``record``, renamed last); a failure to write
+    is that athlete's failure."""
     paths = {out / name: text for name, text in outcome.files.items()}
+    if record is not None:
+        name, text = reuse.inputs_file(job.slug, record, outcome.files)
+        paths[out / name] = text
     try:
         commit_files(paths)
     except OSError as exc:
@@ -353,74 +374,82 @@ def _outcomes(executor, task, payloads, *, bar, prog):
     for o in executors.run_all(executor, task, payloads, _lost):
         yield o
         if not o.ok:
-            _say(f"{prog}: error: {o.message}")
-        bar.update()
+            bar.say(f"{prog}: error: {o.message}")
+        bar.update(ok=o.ok)
 
 
-def _run_reports(all_jobs, out, p, kw, *, executor, progress, prog) -> SweepReport:
+def _run_reports(all_jobs, out, p, kw, *, executor, progress, prog, resume=False) -> SweepReport:
     outcomes: dict[int, Outcome] = {}
     written: list[Path] = []
-    bar = _progress(len(all_jobs), progress, "athlete reports")
+    records = {i: resume_record(j, kw) for i, j in enumerate(all_jobs) if j.error is None}
+    bar = Progress(len(all_jobs), enabled=progress, what="athlete reports", prog=prog)
+    reused = 0
     try:
         for i, j in enumerate(all_jobs):
             if j.error is not None:
                 outcomes[i] = Outcome(i, False, j.error)
-                _say(f"{prog}: error: {j.error}")
-                bar.update()
-        payloads = [(i, j, kw) for i, j in enumerate(all_jobs) if j.error is None]
+                bar.say(f"{prog}: error: {j.error}")
+                bar.update(ok=False, computed=False)
+            elif resume and (kept := reuse.reusable(out, j.slug, records[i])) is not None:
+                outcomes[i] = Outcome(i, True, result=kept)
+                reused += 1
+                bar.update(reused=True)
+        payloads = [(i, j, kw) for i, j in enumerate(all_jobs) if i not in outcomes]
         for o in _outcomes(executor, report_task, payloads, bar=bar, prog=prog):
             if o.ok:
-                written += _commit(out, o, all_jobs[o.index])
+                written += _commit(out, o, all_jobs[o.index], records[o.index])
             o.files = {}
             outcomes[o.index] = o
     finally:
         bar.close()
     ordered = [outcomes[i] for i in range(len(all_jobs))]
     written += write_summary(all_jobs, ordered, out, p)
-    return SweepReport(all_jobs, ordered, written)
+    return SweepReport(all_jobs, ordered, written, reused)
+
+
+def resume_record(job: Job, kw: dict) -> dict:
+    """The inputs of one athlete's report (:func:`rcmodel.apps.resume.inputs_record`)."""
+    return reuse.inputs_record(job, params=kw["params"], params_arg=kw["params_arg"],
+                              quick=kw["quick"], model=kw["model"], template=kw["template"],
+                              out_dir=kw["out_dir"])
 
 
 def write_summary(jobs: list[Job], outcomes: list[Outcome], out: Path, params: Params) -> list[Path]:
-    """``summary.csv`` and ``index.md`` (the squad page) for one sweep; returns their paths.
+    """``summary.csv`` and ``index.md`` (the squad page) of the folder ``out``; returns their paths.
 
-    A failed athlete with a previous good report in ``out`` keeps its row (from that report's
-    result file), marked ``failed: previous report kept``.
+    One row per report in the folder (:func:`rcmodel.apps.resume.reports_in`), whichever sweep
+    wrote it, and one per athlete of this sweep that failed with no report there; in the order of
+    the reports' file names. A failed athlete with a previous good report keeps its row (from that
+    report's result file), marked ``failed: previous report kept``; the failures of this sweep are
+    listed on the page.
     """
-    rows, failures = [], []
+    failures, status, failed_rows = [], {}, {}
     for j, o in zip(jobs, outcomes, strict=True):
-        result, status = o.result, "ok"
-        if not o.ok:
-            failures.append(o.message)
-            result = _previous_result(out, j)
-            status = "failed: previous report kept"
-            if result is None:
-                rows.append({"athlete": j.name or "", "file": Path(j.file).name, "report": "",
-                             "status": "failed", "params": params.name})
-                continue
-        row = tables.summary_row(result)
-        row.update({"report": f"{j.slug}.ipynb", "status": status, "file": Path(j.file).name})
+        if o.ok:
+            continue
+        failures.append(o.message)
+        status[j.slug] = "failed: previous report kept"
+        failed_rows[j.slug] = {"athlete": j.name or "", "file": Path(j.file).name, "report": "",
+                               "status": "failed", "params": params.name}
+    found = reuse.reports_in(out)
+    rows = []
+    for slug in sorted(set(found) | set(failed_rows)):
+        if slug not in found:
+            rows.append(failed_rows[slug])
+            continue
+        row = tables.summary_row(found[slug])
+        row.update({"report": f"{slug}.ipynb", "status": status.get(slug, "ok")})
         rows.append(row)
+    names = sorted({r["params"] for r in rows if r.get("params")}) or [params.name]
     columns = tables.SUMMARY_COLUMNS + [c for c in tables.SPRINT_SUMMARY_COLUMNS
                                         + tables.PUSH_SUMMARY_COLUMNS
                                         if any(c in r for r in rows)]
     grids = sorted(g.name for g in out.glob("*-grid.md"))
     failures = [_ABSOLUTE.sub(r"\2", f) for f in failures]  # no machine paths in the page
     files = {out / "summary.csv": tables.table_csv(rows, columns),
-             out / "index.md": markdown.index_md(rows, failures, params.name, grids)}
+             out / "index.md": markdown.index_md(rows, failures, " and ".join(names), grids)}
     commit_files(files)
     return list(files)
-
-
-def _previous_result(out: Path, job: Job) -> dict | None:
-    old = out / f"{job.slug}.json"
-    if job.name is None or not old.is_file() or not (out / f"{job.slug}.ipynb").is_file():
-        return None
-    try:
-        result = json.loads(old.read_text(encoding="utf-8"))
-        tables.summary_row(result)
-    except (OSError, ValueError, KeyError, TypeError, IndexError):
-        return None
-    return result
 
 
 # ----------------------------------------------------------------------------------------------
@@ -446,12 +475,12 @@ def _run_grid(all_jobs, out, grids, p, *, executor, quick, progress, prog,
                 j.error = f"{j.file}: {one_line(exc)}"
         if j.error is not None:
             errors.append(Outcome(ai, False, j.error))
-    bar = _progress(len(points) + len(errors), progress, "grid points")
+    bar = Progress(len(points) + len(errors), enabled=progress, what="grid points", prog=prog)
     results: dict[int, Outcome] = {}
     try:
         for o in errors:
-            _say(f"{prog}: error: {o.message}")
-            bar.update()
+            bar.say(f"{prog}: error: {o.message}")
+            bar.update(ok=False, computed=False)
         payloads = [(k, pj, {"params": p, "quick": quick, "model": model})
                     for k, (_, pj) in enumerate(points)]
         for o in _outcomes(executor, grid_task, payloads, bar=bar, prog=prog):
@@ -526,7 +555,7 @@ def main(args) -> int:
         report = run(args.files, args.out, jobs=args.jobs, params=args.params, quick=args.quick,
                      grids=args.grid, timeout_s=args.timeout, template=args.template,
                      progress=not args.no_progress, scheduler=getattr(args, "scheduler", None),
-                     model=getattr(args, "model", "both"))
+                     model=getattr(args, "model", "both"), resume=getattr(args, "resume", False))
     except KeyboardInterrupt:
         print("rcmodel sweep: interrupted; no report was left half-written or replaced",
               file=sys.stderr)
@@ -535,5 +564,6 @@ def main(args) -> int:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
     ok = sum(o.ok for o in report.outcomes)
-    print(f"rcmodel sweep: {ok} of {len(report.outcomes)} runs succeeded; files in {args.out}")
+    kept = f" ({report.reused} reused, inputs unchanged)" if getattr(args, "resume", False) else ""
+    print(f"rcmodel sweep: {ok} of {len(report.outcomes)} runs succeeded{kept}; files in {args.out}")
     return report.exit_status
