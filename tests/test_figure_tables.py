@@ -55,3 +55,14 @@ def test_titles_start_below_the_modebar_and_long_ones_wrap():
     assert "<br>" in t["text"] and max(len(s) for s in t["text"].split("<br>")) <= renderer.TITLE_CHARS
     assert out["margin"]["t"] >= renderer.MODEBAR_PX + 2 * 22  # two lines fit above the plot
     assert renderer.clear_of_the_modebar({"height": 300}) == {"height": 300}  # no title: unchanged
+
+
+def test_a_grid_page_repeats_its_grid_fields_in_each_part():
+    keep = ["chair.pushrim_diameter_mm", "athlete.body_mass_kg"] + [f"c{i}" for i in range(8)]
+    page = markdown.grid_md("A", [{}], keep, [[str(i) for i in range(10)]], "literature", "a-grid",
+                            "rcmodel sweep a.yaml --grid chair.pushrim_diameter_mm=330:410:20")
+    assert "`rcmodel sweep a.yaml --grid chair.pushrim_diameter_mm=330:410:20`" in page  # a code span
+    heads = [line for line in page.splitlines() if line.startswith("| chair")]
+    assert len(heads) == 2
+    assert all(h.startswith("| chair.pushrim diameter mm | athlete.body mass kg |") for h in heads)
+    assert all(h.count("|") - 1 <= markdown.GRID_TABLE_COLUMNS + 2 for h in heads)

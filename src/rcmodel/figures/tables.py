@@ -55,7 +55,7 @@ def header(name) -> tuple[str, int | None]:
     return text.replace("_", " "), None
 
 
-def cell(value, decimals: int | None = None) -> tuple[str, bool]:
+def cell(value, decimals: int | None = None, sig: int = PLAIN_DIGITS) -> tuple[str, bool]:
     """``(text, is a number)`` of one value (see the module docstring for the rules)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return MISSING, False
@@ -70,9 +70,9 @@ def cell(value, decimals: int | None = None) -> tuple[str, bool]:
             return str(value), True
         if decimals is not None:
             return f"{value:.{decimals}f}", True
-        return f"{value:.{PLAIN_DIGITS}g}", True
+        return f"{value:.{sig}g}", True
     if isinstance(value, (list, tuple)):
-        parts = [cell(v, decimals)[0] for v in value]
+        parts = [cell(v, decimals, sig)[0] for v in value]
         return "(" + ", ".join(parts) + ")", False
     return str(value), False
 
@@ -91,17 +91,18 @@ class Table:
 
 
 def show(df, *, digits: dict | None = None, caption: str | None = None, index: bool = False,
-         rename: dict | None = None, scroll: bool = False) -> Table:
+         rename: dict | None = None, scroll: bool = False, sig: int = PLAIN_DIGITS) -> Table:
     """``df`` as the book prints a table (see the module docstring).
 
     ``digits`` maps a column to its decimals (overriding its unit's); ``rename`` maps a column to
     the header to print (then no unit is guessed from it, unless the new name has a suffix);
     ``index`` keeps the index as the first column; ``scroll`` lets a table wider than the page
-    scroll sideways in its box (otherwise split it).
+    scroll sideways in its box (otherwise split it); ``sig`` is the significant digits of a
+    number without a unit (model coefficients: 4).
     """
     digits, rename = digits or {}, rename or {}
     if index:
-        df = df.reset_index()
+        df = df.rename_axis(df.index.name or "").reset_index()
     heads, rules = [], []
     for col in df.columns:
         text, decimals = header(rename.get(col, col))
@@ -109,7 +110,7 @@ def show(df, *, digits: dict | None = None, caption: str | None = None, index: b
         rules.append(digits.get(col, decimals))
     rows = []
     for values in df.itertuples(index=False, name=None):
-        rows.append([cell(v, d) for v, d in zip(values, rules, strict=True)])
+        rows.append([cell(v, d, sig) for v, d in zip(values, rules, strict=True)])
     box = "rcmodel-table rcmodel-scroll" if scroll else "rcmodel-table"
     parts = [_STYLE, f'<div class="{box}"><table>']
     if caption:

@@ -49,20 +49,24 @@ def md_table(head: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+#: Columns of one table of a grid page (its headers are long field names).
+GRID_TABLE_COLUMNS = 4
 #: Columns of one squad-summary table (the first, the athlete, repeated in each): more would run
 #: out of the book's content column (about 690 px).
 MAX_TABLE_COLUMNS = 6
 
 
-def md_tables(head: list[str], rows: list[list[str]], max_columns: int = MAX_TABLE_COLUMNS) -> str:
+def md_tables(head: list[str], rows: list[list[str]], max_columns: int = MAX_TABLE_COLUMNS,
+              keys: int = 1) -> str:
     """:func:`md_table`, split into tables of at most ``max_columns`` columns when wider, each
-    repeating the first column (the row's name), so that no table is wider than the page."""
+    repeating the first ``keys`` columns (what names the row), so that no table is wider than the
+    page."""
     if len(head) <= max_columns:
         return md_table(head, rows)
-    step = max_columns - 1
+    step = max(1, max_columns - keys)
     parts = []
-    for start in range(1, len(head), step):
-        cols = [0, *range(start, min(start + step, len(head)))]
+    for start in range(keys, len(head), step):
+        cols = [*range(keys), *range(start, min(start + step, len(head)))]
         parts.append(md_table([head[i] for i in cols], [[r[i] for i in cols] for r in rows]))
     return "\n\n".join(parts)
 
@@ -393,8 +397,10 @@ def grid_md(name: str, rows: list[dict], keep: list[str], cells: list[list[str]]
             params_name: str, stem: str, command: str) -> str:
     """A grid's book page: the command, the figure (the embedded HTML div) and a compact table.
 
-    ``keep`` are the table's columns and ``cells`` its rows as plain text (escaped here).
+    ``keep`` are the table's columns and ``cells`` its rows as plain text (escaped here); the
+    leading grid fields (dotted names) are repeated in each part of a split table.
     """
+    n_keys = next((i for i, c in enumerate(keep) if "." not in c), len(keep)) or 1
     lines = [
         f"# Parameter sweep: {md_text(name)}",
         "",
@@ -411,6 +417,7 @@ def grid_md(name: str, rows: list[dict], keep: list[str], cells: list[list[str]]
         f":file: {stem}-figure.html",
         "```",
         "",
-        md_table([md_text(c) for c in keep], [[md_text(c) for c in r] for r in cells]),
+        md_tables([md_text(c.replace("_", " ")) for c in keep], [[md_text(c) for c in r] for r in cells],
+                  max_columns=GRID_TABLE_COLUMNS + n_keys, keys=n_keys),
     ]
     return "\n".join(lines) + "\n"
