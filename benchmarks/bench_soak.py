@@ -2,8 +2,9 @@
 
 A squad of :data:`N_LARGE` athletes (copies of the paper's athlete with other names, body masses
 and pushrim diameters) is swept with ``--jobs 2`` and on a local ``dask.distributed`` cluster of
-two one-thread workers, with the quick search grids; the memory of the whole process tree (the
-sweep, its workers, their report kernels; for Dask also the cluster) is sampled every
+two one-thread workers, with the quick search grids and the paper's models (:data:`MODEL`); the
+memory of the whole process tree (the sweep, its workers, their report kernels; for Dask also the
+cluster) is sampled every
 :data:`SAMPLE_S` seconds (psutil when installed, else ``/proc``). References, timed in the same
 run: the same sweeps of the first :data:`N_SMALL` athletes. Figures and targets:
 
@@ -35,6 +36,9 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 N_LARGE, N_SMALL, N_SINGLE = 100, 10, 3
+#: The paper's models alone: the soak measures the batch (memory, pace, loss, bytes), not the
+#: models, and the push-recovery model would make it about twice as long.
+MODEL = "paper"
 MEMORY_RATIO, TIME_RATIO = 1.25, 1.25
 SAMPLE_S = 0.25
 
@@ -116,7 +120,7 @@ def sweep(files: list[Path], out: Path, *, cwd: Path, jobs: int = 2, scheduler: 
           tree_of: int | None = None) -> dict:
     """One ``rcmodel sweep`` (quick grids): wall time, memory, exit status, stderr."""
     cmd = [sys.executable, "-m", "rcmodel.apps.cli", "sweep", *(str(f.relative_to(cwd)) for f in files),
-           "--out", str(out.relative_to(cwd)), "--quick", "--no-progress"]
+           "--out", str(out.relative_to(cwd)), "--quick", "--no-progress", "--model", MODEL]
     cmd += ["--scheduler", scheduler] if scheduler else ["--jobs", str(jobs)]
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -132,6 +136,11 @@ def sweep(files: list[Path], out: Path, *, cwd: Path, jobs: int = 2, scheduler: 
 def athlete_files(out: Path, slugs: list[str]) -> dict[str, bytes]:
     names = [f"{s}{ext}" for s in slugs for ext in (".ipynb", ".json", ".inputs.json")]
     return {n: (out / n).read_bytes() if (out / n).is_file() else b"" for n in names}
+
+
+def differing(a: dict[str, bytes], b: dict[str, bytes]) -> list[str]:
+    """Names whose bytes differ between two :func:`athlete_files` (over ``a``'s names)."""
+    return [n for n in a if a[n] != b.get(n) or not a[n]]
 
 
 def lost(run: dict, slugs: list[str]) -> list[str]:
@@ -193,18 +202,16 @@ def main() -> int:
                   f"{N_LARGE} / {N_SMALL} = {per:.2f} (target <= {TIME_RATIO}: "
                   f"{'met' if time_ok else 'MISSED'})")
         local = athlete_files(runs["local-large"]["out"], slugs)
-        same_single = all(local[n] == data and data for n, data in singles.items())
-        small_local = athlete_files(runs["local-small"]["out"], slugs[:N_SMALL])
-        same_small = all(local[n] == data for n, data in small_local.items())
-        print(f"  bytes: {N_SINGLE} one-by-one sweeps == the {N_LARGE}-athlete sweep's files: "
-              f"{'yes' if same_single else 'NO'}; {N_SMALL}-athlete sweep == its athletes in the "
-              f"{N_LARGE}: {'yes' if same_small else 'NO'}")
-        ok &= same_single and same_small
+        checks = [(f"{N_SINGLE} one-by-one sweeps == the {N_LARGE}-athlete sweep", differing(singles, local)),
+                  (f"{N_SMALL}-athlete sweep == its athletes in the {N_LARGE}",
+                   differing(athlete_files(runs["local-small"]["out"], slugs[:N_SMALL]), local))]
         if "dask-large" in runs:
-            same_dask = athlete_files(runs["dask-large"]["out"], slugs) == local
-            print(f"  bytes: Dask sweep == local sweep, all {N_LARGE} athletes' files: "
-                  f"{'yes' if same_dask else 'NO'}")
-            ok &= same_dask
+            checks.append((f"Dask sweep == local sweep, all {N_LARGE} athletes",
+                           differing(athlete_files(runs["dask-large"]["out"], slugs), local)))
+        for what, bad in checks:
+            ok &= not bad
+            print(f"  bytes (.ipynb, .json, .inputs.json): {what}: "
+                  f"{'yes' if not bad else 'NO: ' + ', '.join(bad[:6])}")
     return 0 if ok else 1
 
 
