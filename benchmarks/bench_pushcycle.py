@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from rcmodel.inputs.config import load
-from rcmodel.model.push import cruise, stroke
+from rcmodel.model.push import cruise, recovery, stroke
 from rcmodel.model.push import seat as push_seat
 from rcmodel.model.push import sprint as push_sprint
 from rcmodel.model.search import grid_mm
@@ -70,7 +70,7 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
 
     def t_rec(v_release, v_catch):
         """The model's recovery time (the dynamics rule: speed-dependent, matched catch)."""
-        return float(stroke.state_recovery(t, np.array([0]), np.array([ci]), np.array([ci + rel]),
+        return float(recovery.state_recovery(t, np.array([0]), np.array([ci]), np.array([ci + rel]),
                                            np.array([v_release]), np.array([v_catch]))[0])
 
     def resist(v):

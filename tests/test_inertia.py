@@ -99,3 +99,16 @@ def test_energy_is_conserved_without_torque():
     e = armdynamics.energy(sol.y[:2].T, sol.y[2:].T, ARM, BETA)
     assert np.ptp(e) < 1e-7 * np.abs(e).max()
     assert np.ptp(sol.y[1]) > 0.5            # the elbow really swings (a non-trivial test)
+
+
+def test_athlete_file_fields_override_and_are_checked(paper):
+    from rcmodel.errors import InputError
+
+    setup, _ = paper
+    got = inertia.for_setup(setup.replace(**{"athlete.upper_arm_mass_kg": 2.0,
+                                             "athlete.sex": "female"}))
+    female = inertia.de_leva(setup.athlete.body_mass_kg, setup.athlete.arm_length_m,
+                             setup.athlete.forearm_length_m, "female")
+    assert got.m1_kg == 2.0 and got.m2_kg == pytest.approx(female.m2_kg)
+    with pytest.raises(InputError, match="upper_arm_mass_kg.*0.3 to 10 kg"):
+        setup.replace(**{"athlete.upper_arm_mass_kg": 50.0})

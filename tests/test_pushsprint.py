@@ -111,7 +111,8 @@ def test_cli_optimise_json(capsys):
     x, y = js["pelvis_mm"]
     assert 0 <= x <= 500 and 0 <= y <= 500
     assert js["t_20m_s"] > 0 and isinstance(js["at_edge"], bool)
-    assert js["t_20m_s"] <= js["coarse"]["t_20m_s"] + 1e-9
+    # the lockstep races and the single race agree to the push integrator's tolerance (PUSH_TOL)
+    assert js["t_20m_s"] <= js["coarse"]["t_20m_s"] * (1 + push_sprint.PUSH_TOL)
 
 
 def test_bad_pelvis_is_one_line_error(capsys):

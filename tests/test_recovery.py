@@ -42,7 +42,7 @@ def case(paper):
     setup, params = paper
     t = stroke.terms(setup, params, 0.08, 0.332)
     arm = recovery.arm_for(setup, params, t.model)
-    u = float(stroke.hand_speed_m_s(t.c, 4.0))
+    u = float(recovery.hand_speed_m_s(t.c, 4.0))
     ci, ri = 111, 166
     return (arm, np.deg2rad(setup.seat.torso_deg), t.q[0, 2 * ri], t.a[0, 2 * ri] * u,
             t.q[0, 2 * ci], t.a[0, 2 * ci] * u)
@@ -83,7 +83,7 @@ def test_default_recovery_comes_from_the_dynamics(paper, capsys):
     v_c = float(r.speed_catch_m_s[0])
     # release speed: the push from the catch
     tr = stroke.push(t, np.array([0]), np.array([ci]), np.array([ri - ci]), np.array([v_c]))
-    again = stroke.state_recovery(t, np.array([0]), np.array([ci]), np.array([ri]),
+    again = recovery.state_recovery(t, np.array([0]), np.array([ci]), np.array([ri]),
                                   tr.release_speed_m_s, np.array([v_c]))
     assert float(again[0]) == pytest.approx(float(r.recovery_time_s[0]), rel=1e-6)
     # a user floor still applies

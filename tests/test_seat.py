@@ -132,9 +132,14 @@ def test_recovery_sensitivity_is_monotone_and_physical(paper_study):
     rec = paper_study.recovery
     t = rec["recovery_min_s"].to_numpy()
     assert np.all(np.diff(t) > 0)
-    # a longer floor: fewer pushes per second and a longer coast, so a lower mean speed
-    assert np.all(np.diff(rec["push_frequency_hz"].to_numpy()) < 0)
-    assert np.all(np.diff(rec["v_mean_m_s"].to_numpy()) < 0)
+    # a longer floor: fewer pushes per second and a longer coast, so a lower mean speed, where
+    # the floor binds (above the arm's own recovery time, rcmodel.model.push.recovery); a floor
+    # below it changes nothing
+    binds = t > rec["recovery_time_s"].to_numpy()[0] + 1e-12
+    f, v = rec["push_frequency_hz"].to_numpy(), rec["v_mean_m_s"].to_numpy()
+    assert np.all(np.diff(f) <= 1e-12) and np.all(np.diff(v) <= 1e-12)
+    assert np.all(np.diff(f[binds]) < 0) and np.all(np.diff(v[binds]) < 0) and binds.sum() >= 2
+    np.testing.assert_allclose(f[~binds], f[0], rtol=1e-12)
     assert np.all(rec["recovery_time_s"].to_numpy() >= t - 1e-12)
     # frequency = 1 / (push time + recovery time), from the cycle itself
     setup, params = load(seat.athlete_files()[0])

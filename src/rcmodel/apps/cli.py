@@ -466,6 +466,20 @@ def cmd_sprint(args) -> int:
     return 0
 
 
+def _progress_line(what):
+    """A progress reporter ``(stage, done, total)`` that rewrites one line on stderr, with the time
+    waited so far."""
+    import time
+
+    t0 = time.perf_counter()
+
+    def show(stage, done, total):
+        print(f"\r{what}: {stage} {done}/{total} pelvis positions "
+              f"({time.perf_counter() - t0:.0f} s)", end="\n" if done == total else "",
+              file=sys.stderr, flush=True)
+    return show
+
+
 def _sprint_push(args, setup, params) -> int:
     """``sprint --model push``: the push-recovery race (:mod:`rcmodel.model.push.sprint`)."""
     from rcmodel.model.push import sprint as push_sprint
@@ -474,8 +488,8 @@ def _sprint_push(args, setup, params) -> int:
         # the paper model's default grid (20 2) is too fine for integrated races: 50 10 instead
         steps = (push_sprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
                  else tuple(args.step_mm))
-        opt = push_sprint.optimise(setup, params, steps_mm=steps,
-                                   distance_m=args.distance_m).to_dict()
+        opt = push_sprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m,
+                                   progress=_progress_line("sprint search")).to_dict()
         x, y = (v / 1000 for v in opt["pelvis_mm"])
     else:
         opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)

@@ -99,6 +99,11 @@ class Athlete:
     trunk_depth_mm: float | None = _spec(None, 100, 500, unit="mm", hint=_MM_HINT, optional=True)
     thigh_depth_mm: float | None = _spec(None, 50, 300, unit="mm", hint=_MM_HINT, optional=True)
     shank_depth_mm: float | None = _spec(None, 40, 250, unit="mm", hint=_MM_HINT, optional=True)
+    #: The recovery's arm links (rcmodel.model.body.inertia; empty: de Leva 1996 by sex, scaled).
+    upper_arm_mass_kg: float | None = _spec(None, 0.3, 10.0, unit="kg", optional=True)
+    forearm_hand_mass_kg: float | None = _spec(None, 0.3, 10.0, unit="kg", optional=True)
+    upper_arm_inertia_kg_m2: float | None = _spec(None, 1e-4, 0.2, unit="kg m^2", optional=True)
+    forearm_hand_inertia_kg_m2: float | None = _spec(None, 1e-4, 0.2, unit="kg m^2", optional=True)
 
     @property
     def arm_length_m(self) -> float:
@@ -309,13 +314,14 @@ def _check_text(value: Any, origin: str, name: str, *, one_line: bool = False) -
 
 
 def _reject_unknown(data: dict, allowed: list[str], origin: str, prefix: str) -> None:
+    names = ", ".join(allowed)        # a long list is cut (the message stays one short line)
+    names = names if len(names) <= 160 else names[:names.rfind(", ", 0, 150)] + f", ... ({len(allowed)})"
     for key in data:
         if not isinstance(key, str):
-            raise InputError(f"{origin}: field name {prefix}{show(key)} is not a text; allowed: "
-                             f"{', '.join(allowed)}")
+            raise InputError(f"{origin}: field name {prefix}{show(key)} is not a text; allowed: {names}")
         if key not in allowed:
             close = difflib.get_close_matches(str(key), allowed, n=1)
-            hint = f"; did you mean '{prefix}{close[0]}'?" if close else f"; allowed: {', '.join(allowed)}"
+            hint = f"; did you mean '{prefix}{close[0]}'?" if close else f"; allowed: {names}"
             shown = show(key)[1:-1]
             shown = shown if len(shown) <= 40 else shown[:18] + "..." + shown[-18:]
             raise InputError(f"{origin}: unknown field '{prefix}{shown}'{hint}")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from rcmodel import paper
 from rcmodel.model.body.kinematics import travel_angle_deg
 from rcmodel.studies import cycle_validation
 
@@ -104,7 +105,7 @@ def rhythm_table(setup=None, params=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def approximation_error(setup=None, params=None, *, shoulders_mm=((80, 332), (0, 360), (120, 300)),
+def approximation_error(setup=None, params=None, *, shoulders_mm=None,
                         speeds_m_s=(4.0, 7.0), fractions=((0.2, 0.5), (0.3, 0.7), (0.4, 0.6),
                                                           (0.5, 0.9))) -> pd.DataFrame:
     """Full (collocation) and approximate recovery times on a set of cases: catch and release at
@@ -115,6 +116,8 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=((80, 332), (0,
 
     if setup is None or params is None:
         setup, params = load()
+    if shoulders_mm is None:      # the paper's optimum and two shoulders around it
+        shoulders_mm = (tuple(paper.LONG_FINE_SHOULDER_MM), (0.0, 360.0), (120.0, 300.0))
     beta = np.deg2rad(setup.seat.torso_deg)
     rows = []
     for x, y in shoulders_mm:
@@ -122,7 +125,7 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=((80, 332), (0,
         arm = recovery.arm_for(setup, params, t.model)
         n = int(t.n_nodes[0])
         for v in speeds_m_s:
-            u = float(stroke.hand_speed_m_s(t.c, v))
+            u = float(recovery.hand_speed_m_s(t.c, v))
             for fc, fr in fractions:
                 ci, ri = int(fc * (n - 1)), int(fr * (n - 1))
                 q0, q1 = t.q[0, 2 * ri], t.q[0, 2 * ci]

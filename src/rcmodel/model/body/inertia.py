@@ -38,9 +38,10 @@ mass shifts from the legs to the trunk and upper arms (Fang et al. 2017, J Biome
 doi:10.1016/j.jbiomech.2017.01.036), and arm lean mass is lower (Spungen et al. 2003, J Appl Physiol
 95:2398): a wheelchair racer's arm fractions may differ either way, and no athlete-specific values
 were found. Every value can be replaced in the athlete file (``athlete.upper_arm_mass_kg``,
-``athlete.forearm_hand_mass_kg``, ``..._com_mm``, ``..._inertia_kg_m2``, the inertia about the link's
-own centre of mass); ``athlete.sex`` picks de Leva's table (default ``male``: the paper's subject is
-not described; flagged).
+``athlete.forearm_hand_mass_kg``, ``athlete.upper_arm_inertia_kg_m2``,
+``athlete.forearm_hand_inertia_kg_m2``, the inertia about the link's own centre of mass; the
+centres of mass stay de Leva's fractions); ``athlete.sex`` picks de Leva's table (default
+``male``: the paper's subject is not described; flagged).
 """
 
 from __future__ import annotations
@@ -111,7 +112,6 @@ def de_leva(body_mass_kg: float, arm_length_m: float, forearm_length_m: float,
 
 #: Athlete-file fields that replace a de Leva value (ArmInertia field, scale to SI).
 OVERRIDES = {"upper_arm_mass_kg": ("m1_kg", 1.0), "forearm_hand_mass_kg": ("m2_kg", 1.0),
-             "upper_arm_com_mm": ("c1_m", 1e-3), "forearm_hand_com_mm": ("c2_m", 1e-3),
              "upper_arm_inertia_kg_m2": ("i1_kg_m2", 1.0),
              "forearm_hand_inertia_kg_m2": ("i2_kg_m2", 1.0)}
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.errors import InputError
-from rcmodel.model.push.recovery import CATCH_RULES
+from rcmodel.model.push.recovery import CATCH_RULES, hand_speed_m_s, state_recovery
 from rcmodel.model.push.stroke import (
     H_RAD,
     PushTerms,
@@ -23,11 +23,9 @@ from rcmodel.model.push.stroke import (
     coast,
     coast_time,
     force,
-    hand_speed_m_s,
     push,
     segment,
     simpson,
-    state_recovery,
     terms,
 )
 

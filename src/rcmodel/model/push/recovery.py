@@ -56,6 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.model.body import armdynamics, handforce, inertia
+from rcmodel.model.push.coasting import coast_down_time
 
 CATCH_RULES = ("matched",)
 #: Collocation intervals of :func:`solve`.
@@ -416,3 +417,81 @@ def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
     """
     p = prepare(arm, beta_rad, q0, q1, w0, w1)
     return prepared_time(arm, p, 1.0, 1.0)
+
+
+# ------------------------------------------------------------------------------------------
+# the push model's release and catch (rows and nodes of rcmodel.model.push.stroke.PushTerms)
+# ------------------------------------------------------------------------------------------
+
+def recovery_time_s(q_release_rad, q_catch_rad, c, *, w_release_rad_s=None,
+                    w_catch_rad_s=None, beta_rad=None):
+    """The recovery's duration [s] by ``c.recovery_rule`` (the push model's
+    :class:`rcmodel.model.push.stroke.Constants`), never below the user's floor ``recovery_min_s``
+    (0 by default).
+
+    ``dynamics``: the arm's minimum-time return from the release state (q_r, w_r) to the catch
+    state (q_c, w_c) (:func:`rcmodel.model.push.approx_time`; torso ``beta_rad``);
+    ``joints``: k max_j |q_j(catch) - q_j(release)| / omega_j. ``q_*``, ``w_*``: ``S + (2,)``
+    (shoulder, elbow).
+    """
+    if c.recovery_rule == "dynamics":
+        t = approx_time(c.arm, beta_rad, q_release_rad, w_release_rad_s, q_catch_rad,
+                                 w_catch_rad_s)
+        return np.maximum(c.recovery_min_s, t)
+    dq = np.abs(np.asarray(q_catch_rad) - np.asarray(q_release_rad))
+    per_joint = c.recovery_profile_factor * dq / np.asarray(c.recovery_speed_rad_s)
+    return np.maximum(c.recovery_min_s, per_joint.max(-1))
+
+
+def hand_speed_m_s(c, v_m_s):
+    """The rim's speed at the hand, u = v R_rim / R_wheel [m/s] (chair frame)."""
+    return np.asarray(v_m_s, float) * (c.rim_radius_m / c.wheel_radius_m)
+
+
+def state_recovery(t, pos, c_i, r_i, v_release_m_s, v_catch_m_s=None):
+    """Recovery time [s] of rows ``pos`` (flat positions of ``t``), from release node ``r_i`` at
+    chair speed ``v_release_m_s`` to catch node ``c_i`` at ``v_catch_m_s`` (default: the release
+    speed), the hand moving with the rim at both ends (catch rule ``matched``,
+    module docstring). Broadcasts ``pos`` against the node arrays."""
+    c = t.c
+    pos = np.asarray(pos)
+    if c.recovery_rule != "dynamics":
+        return recovery_time_s(t.q[pos, 2 * np.asarray(r_i)], t.q[pos, 2 * np.asarray(c_i)], c)
+    return prepared_recovery(c, state_prepared(t, pos, c_i, r_i), v_release_m_s, v_catch_m_s)
+
+
+def state_prepared(t, pos, c_i, r_i) -> Prepared:
+    """The speed-free part of the ``dynamics`` recovery from release node ``r_i`` to catch node
+    ``c_i`` of rows ``pos`` (:func:`prepare`; broadcast)."""
+    pos, c_i, r_i = np.asarray(pos), 2 * np.asarray(c_i), 2 * np.asarray(r_i)
+    return prepare(t.c.arm, t.beta_rad[pos], t.q[pos, r_i], t.q[pos, c_i], t.a[pos, r_i],
+                            t.a[pos, c_i])
+
+
+def prepared_recovery(c, prep: Prepared, v_release_m_s, v_catch_m_s=None):
+    """The ``dynamics`` recovery time [s] of :func:`state_prepared` cases at chair speeds ``v``
+    at release and catch (default: the release speed), with the user's floor.
+
+    A catch faster than the arm can match (:func:`catch_limit_m_s`)
+    waits: the hand catches when the coasting chair has slowed to the fastest matchable speed,
+    T = max(T_arm, the coasting time down to it).
+    """
+    v_r = np.asarray(v_release_m_s, float)
+    v_c = v_r if v_catch_m_s is None else np.asarray(v_catch_m_s, float)
+    k = c.rim_radius_m / c.wheel_radius_m
+    v_lim = catch_limit_m_s(c.arm, prep) / k
+    wait = v_c > v_lim
+    v_c = np.where(wait, v_lim, v_c)
+    t = prepared_time(c.arm, prep, hand_speed_m_s(c, v_r), hand_speed_m_s(c, v_c))
+    t_wait = coast_down_time(v_r, v_c, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
+    return np.maximum(c.recovery_min_s, np.where(wait, np.maximum(t, t_wait), t))
+
+
+
+
+def pair_prepared(t, c_i, r_i, rows=None) -> Prepared:
+    """The speed-free part of the ``dynamics`` recovery of candidate pairs (P, Q) of rows
+    ``rows`` (default all) (:func:`prepare`)."""
+    rows = np.arange(t.q.shape[0])[:, None] if rows is None else np.asarray(rows)[:, None]
+    return prepare(t.c.arm, t.beta_rad[rows], t.q[rows, 2 * r_i], t.q[rows, 2 * c_i],
+                            t.a[rows, 2 * r_i], t.a[rows, 2 * c_i])

@@ -7,7 +7,7 @@ the rims
 .. math:: M \\frac{dv}{dt} = n_{arms} F_t(\\alpha, v) \\frac{R_{rim}}{R_{wheel}} - F_{res}(v),
 
 (:func:`rcmodel.model.push.stroke.push`), then the hands travel back off the rim for the recovery
-time of :func:`rcmodel.model.push.stroke.recovery_time_s` while the chair coasts,
+time of :func:`rcmodel.model.push.recovery.recovery_time_s` while the chair coasts,
 M dv/dt = -F_res(v) (:func:`rcmodel.model.push.stroke.coast`, closed form). The trunk follows the
 paper model's torso rules: the shoulder follows the pelvis and the torso angle beta (Annex,
 :func:`rcmodel.model.body.kinematics.shoulder_from_pelvis`), and
@@ -120,7 +120,7 @@ class _Decisions:
         # the dynamics recovery depends on the speed: computed per call for the scored pairs
         dyn = t.c.recovery_rule == "dynamics"
         self.trec = None if dyn else stroke.pair_recovery(t, self.c_i, self.r_i)
-        self.prep = stroke.pair_prepared(t, self.c_i, self.r_i) if dyn else None
+        self.prep = recovery.pair_prepared(t, self.c_i, self.r_i) if dyn else None
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -182,7 +182,7 @@ class _Decisions:
         if self.trec is not None:
             return np.take_along_axis(self.trec[rows], q, 1)
         c = self.t.c
-        u = stroke.hand_speed_m_s(c, v)[:, None]
+        u = recovery.hand_speed_m_s(c, v)[:, None]
         prep = self.prep.take((rows[:, None], q))
         return np.maximum(c.recovery_min_s, recovery.prepared_time(c.arm, prep, u, u))
 
@@ -344,7 +344,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
         if c.recovery_rule == "revolution":
             t_rec = stroke.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
         else:
-            t_rec = stroke.recovery_time_s(q_rel, q_cat, c) if c.recovery_rule != "dynamics" else \
+            t_rec = recovery.recovery_time_s(q_rel, q_cat, c) if c.recovery_rule != "dynamics" else \
                 _dynamic_recovery(t, pos * B + beta, ci, ci + n, v_rel, kw)
         v_end, d_rec = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
         d_push = c.wheel_radius_m * theta
@@ -403,11 +403,11 @@ def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
     """The ``dynamics`` recovery time after a push: the hand is matched at the catch to the
     chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
     iterations from the release speed; the speed falls by ~1 % over a recovery)."""
-    prep = stroke.state_prepared(t, rows, c_i, r_i)
-    t_rec = stroke.prepared_recovery(t.c, prep, v_rel)
+    prep = recovery.state_prepared(t, rows, c_i, r_i)
+    t_rec = recovery.prepared_recovery(t.c, prep, v_rel)
     for _ in range(passes - 1):
         v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
-        t_rec = stroke.prepared_recovery(t.c, prep, v_rel, v_end)
+        t_rec = recovery.prepared_recovery(t.c, prep, v_rel, v_end)
     return t_rec
 
 
@@ -421,7 +421,7 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
             "contact_arc_deg": float(n), "push_time_s": float(t_push),
             "recovery_time_s": float(t_rec), "push_frequency_hz": float(1 / (t_push + t_rec)),
             "relative_push_time": float(t_push / (t_push + t_rec)), "beta_deg": float(beta_deg),
-            "hand_speed_catch_m_s": float(stroke.hand_speed_m_s(c, v0)),
+            "hand_speed_catch_m_s": float(recovery.hand_speed_m_s(c, v0)),
             "work_J": float(work)}
 
 
@@ -488,34 +488,56 @@ def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
 # Pelvis search
 # --------------------------------------------------------------------------------------------
 
-def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None):
+#: Pelvis positions raced in lockstep at a time by :func:`race_time` (bounds the memory: each
+#: position holds its torso rows' terms and the speed-free recovery terms of their grid pairs).
+RACE_BLOCK = 8
+
+
+def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None,
+              progress=None):
     """Race times [s] at many pelvis positions [m] (broadcast, any shape; inf: no race).
 
-    All positions race in lockstep (one batched decision and one batched push per pass).
+    The positions race in lockstep, :data:`RACE_BLOCK` at a time (one batched decision and one
+    batched push per pass); ``progress(done, total)`` is called after each block.
     """
     L = race.check_distance(distance_m)
     rule = _torso_rule(params, torso_rule)
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
-    r = _race(setup, params, xs.reshape(-1), ys.reshape(-1), L, rule)
-    return r.t_s.reshape(xs.shape)
+    fx, fy = xs.reshape(-1), ys.reshape(-1)
+    out = np.empty(fx.size)
+    for a in range(0, fx.size, RACE_BLOCK):
+        b = min(a + RACE_BLOCK, fx.size)
+        out[a:b] = _race(setup, params, fx[a:b], fy[a:b], L, rule).t_s
+        if progress is not None:
+            progress(b, fx.size)
+    return out.reshape(xs.shape)
 
 
 def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRINT_BOX_MM["y"],
-             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None) -> search.Optimum:
+             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None,
+             progress=None) -> search.Optimum:
     """Best pelvis for the shortest race: the paper model's box, coarse to fine.
 
     The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
     pushes). Returns a :class:`~rcmodel.model.search.Optimum` (stages ``{"pelvis_mm",
-    "t_100m_s" (or the distance's key), "t_s"}``).
+    "t_100m_s" (or the distance's key), "t_s"}``). ``progress(stage, done, total)``, when given,
+    is told each grid's races as they finish (stage "coarse grid" or "fine grid").
     """
     race.check_distance(distance_m)
     steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
     key = race.time_key(distance_m)
+    stages = iter(("coarse grid", "fine grid"))
 
     def objective(xx_mm, yy_mm):
+        tell = None
+        if progress is not None and np.size(xx_mm) > 1:
+            stage = next(stages, "grid")
+
+            def tell(done, total):
+                progress(stage, done, total)
         return race_time(setup, params, xx_mm / 1000, yy_mm / 1000, distance_m,
-                         torso_rule=torso_rule)
+                         torso_rule=torso_rule, progress=tell)
 
     r = search.coarse_to_fine(objective, x_mm, y_mm, steps_mm, maximise=False, refine=refine)
 

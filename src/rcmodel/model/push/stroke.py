@@ -23,16 +23,13 @@ are solved at once by fixed-point iteration (vectorised over positions and steps
 ``solve_ivp`` in the tests).
 
 Recovery (hands off): M dv/dt = -F_res(v), solved in closed form (:func:`coast`). Its duration
-(``recovery_rule: joints``) is the time the unloaded arm needs to bring each joint back from the
-release pose to the catch pose, with a bell-shaped (minimum-jerk) speed profile whose peak is the
-measured peak recovery speed: T_rec = max(T_min, k max_j |q_j(catch) - q_j(release)| / omega_j),
-k = 15/8 (Flash & Hogan 1985, J Neurosci 5:1688: peak = 1.875 x mean speed of a minimum-jerk
-movement); omega = 506.3 deg/s (shoulder), 465.6 deg/s (elbow): peak recovery angular velocities of
-elite Chinese national-team racers at maximal speed on a roller (2008 camp, abstract). The direct
-joint path is a lower bound (racers lift the hands higher in recovery). No measured minimum recovery
-time was found: T_min = 0.15 s is an ASSUMPTION (the same racers' 0.252 +- 0.103 s, minus one SD).
-``recovery_rule: revolution`` makes the recovery last the rest of the wheel revolution (the paper's
-cycle).
+(``recovery_rule: dynamics``, the default) is the arm's own minimum-time return from the release
+state (the hand moving with the rim) to the catch state (hand matched to the rim), driven by the
+push's maximal joint torques (:mod:`rcmodel.model.push.recovery`); it depends on the speed.
+``joints``: T = max(T_min, k max_j |q_j(catch) - q_j(release)| / omega_j), a minimum-jerk profile
+(k = 15/8, Flash & Hogan 1985) at the measured peak recovery speeds (506.3, 465.6 deg/s, CN);
+``revolution``: the rest of the wheel revolution (the paper's cycle). ``recovery_min_s`` is an
+optional user floor (0: off; no measured minimum recovery time was found).
 
 Mass: M = m_athlete + m_chair + 2 I_wheel / R_wheel^2 (two rear wheels). No racing-wheel inertia
 was found: I = 0.065 kg m^2 per wheel is an ASSUMPTION (a light racing wheel, inside the 0.06-0.07
@@ -59,11 +56,7 @@ import numpy as np
 from rcmodel.model.body import handforce, kinematics, strength
 from rcmodel.model.body.resistance import cycle_distance_m, energy_needed_coefficients
 from rcmodel.model.push import recovery
-from rcmodel.model.push.coasting import (  # noqa: F401 (part of this API)
-    coast,
-    coast_down_time,
-    coast_time,
-)
+from rcmodel.model.push.coasting import coast, coast_time  # noqa: F401 (part of this API)
 
 H_RAD = np.deg2rad(1.0)                                    #: node spacing of the push grid
 FINE_ALPHA_RAD = np.deg2rad(0.5 * np.arange(720))          #: nodes and midpoints
@@ -255,69 +248,6 @@ def drive(t: PushTerms, v_m_s):
 # recovery: the chair coasts (closed form, :mod:`rcmodel.model.push.coasting`)
 # ------------------------------------------------------------------------------------------
 
-def recovery_time_s(q_release_rad, q_catch_rad, c: Constants, *, w_release_rad_s=None,
-                    w_catch_rad_s=None, beta_rad=None):
-    """The recovery's duration [s] by ``c.recovery_rule`` (module docstring), never below the
-    user's floor ``recovery_min_s`` (0 by default).
-
-    ``dynamics``: the arm's minimum-time return from the release state (q_r, w_r) to the catch
-    state (q_c, w_c) (:func:`rcmodel.model.push.recovery.approx_time`; torso ``beta_rad``);
-    ``joints``: k max_j |q_j(catch) - q_j(release)| / omega_j. ``q_*``, ``w_*``: ``S + (2,)``
-    (shoulder, elbow).
-    """
-    if c.recovery_rule == "dynamics":
-        t = recovery.approx_time(c.arm, beta_rad, q_release_rad, w_release_rad_s, q_catch_rad,
-                                 w_catch_rad_s)
-        return np.maximum(c.recovery_min_s, t)
-    dq = np.abs(np.asarray(q_catch_rad) - np.asarray(q_release_rad))
-    per_joint = c.recovery_profile_factor * dq / np.asarray(c.recovery_speed_rad_s)
-    return np.maximum(c.recovery_min_s, per_joint.max(-1))
-
-
-def hand_speed_m_s(c: Constants, v_m_s):
-    """The rim's speed at the hand, u = v R_rim / R_wheel [m/s] (chair frame)."""
-    return np.asarray(v_m_s, float) * (c.rim_radius_m / c.wheel_radius_m)
-
-
-def state_recovery(t: PushTerms, pos, c_i, r_i, v_release_m_s, v_catch_m_s=None):
-    """Recovery time [s] of rows ``pos`` (flat positions of ``t``), from release node ``r_i`` at
-    chair speed ``v_release_m_s`` to catch node ``c_i`` at ``v_catch_m_s`` (default: the release
-    speed), the hand moving with the rim at both ends (catch rule ``matched``,
-    :mod:`rcmodel.model.push.recovery`). Broadcasts ``pos`` against the node arrays."""
-    c = t.c
-    pos = np.asarray(pos)
-    if c.recovery_rule != "dynamics":
-        return recovery_time_s(t.q[pos, 2 * np.asarray(r_i)], t.q[pos, 2 * np.asarray(c_i)], c)
-    return prepared_recovery(c, state_prepared(t, pos, c_i, r_i), v_release_m_s, v_catch_m_s)
-
-
-def state_prepared(t: PushTerms, pos, c_i, r_i) -> recovery.Prepared:
-    """The speed-free part of the ``dynamics`` recovery from release node ``r_i`` to catch node
-    ``c_i`` of rows ``pos`` (:func:`rcmodel.model.push.recovery.prepare`; broadcast)."""
-    pos, c_i, r_i = np.asarray(pos), 2 * np.asarray(c_i), 2 * np.asarray(r_i)
-    return recovery.prepare(t.c.arm, t.beta_rad[pos], t.q[pos, r_i], t.q[pos, c_i], t.a[pos, r_i],
-                            t.a[pos, c_i])
-
-
-def prepared_recovery(c: Constants, prep: recovery.Prepared, v_release_m_s, v_catch_m_s=None):
-    """The ``dynamics`` recovery time [s] of :func:`state_prepared` cases at chair speeds ``v``
-    at release and catch (default: the release speed), with the user's floor.
-
-    A catch faster than the arm can match (:func:`rcmodel.model.push.recovery.catch_limit_m_s`)
-    waits: the hand catches when the coasting chair has slowed to the fastest matchable speed,
-    T = max(T_arm, the coasting time down to it).
-    """
-    v_r = np.asarray(v_release_m_s, float)
-    v_c = v_r if v_catch_m_s is None else np.asarray(v_catch_m_s, float)
-    k = c.rim_radius_m / c.wheel_radius_m
-    v_lim = recovery.catch_limit_m_s(c.arm, prep) / k
-    wait = v_c > v_lim
-    v_c = np.where(wait, v_lim, v_c)
-    t = recovery.prepared_time(c.arm, prep, hand_speed_m_s(c, v_r), hand_speed_m_s(c, v_c))
-    t_wait = coast_down_time(v_r, v_c, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
-    return np.maximum(c.recovery_min_s, np.where(wait, np.maximum(t, t_wait), t))
-
-
 # ------------------------------------------------------------------------------------------
 # push: Lobatto IIIA collocation, fixed-point iteration over the whole push
 # ------------------------------------------------------------------------------------------
@@ -481,20 +411,12 @@ def _node_view(t: PushTerms) -> PushTerms:
     return view
 
 
-def pair_prepared(t: PushTerms, c_i, r_i, rows=None) -> recovery.Prepared:
-    """The speed-free part of the ``dynamics`` recovery of candidate pairs (P, Q) of rows
-    ``rows`` (default all) (:func:`rcmodel.model.push.recovery.prepare`)."""
-    rows = np.arange(t.q.shape[0])[:, None] if rows is None else np.asarray(rows)[:, None]
-    return recovery.prepare(t.c.arm, t.beta_rad[rows], t.q[rows, 2 * r_i], t.q[rows, 2 * c_i],
-                            t.a[rows, 2 * r_i], t.a[rows, 2 * c_i])
-
-
 def pair_recovery(t: PushTerms, c_i, r_i, v_m_s=None):
     """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
     ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
     rows = np.arange(t.q.shape[0])[:, None]
     v = None if v_m_s is None else np.asarray(v_m_s, float)[:, None]
-    return state_recovery(t, rows, c_i, r_i, v)
+    return recovery.state_recovery(t, rows, c_i, r_i, v)
 
 
 class _Balance:
@@ -510,7 +432,7 @@ class _Balance:
             keep[:1] = True
         self.c_i, self.r_i, self.ok = c_i[:, keep], r_i[:, keep], ok[:, keep]
         if t.c.recovery_rule == "dynamics":     # speed-dependent: the speed-free part per pair
-            self.t_rec, self.prep = None, pair_prepared(t, self.c_i, self.r_i)
+            self.t_rec, self.prep = None, recovery.pair_prepared(t, self.c_i, self.r_i)
         else:
             self.t_rec = pair_recovery(t, self.c_i, self.r_i)
         self.dist0 = t.c.wheel_radius_m * (self.r_i - self.c_i) * H_RAD
@@ -542,7 +464,7 @@ class _Balance:
         """Recovery time of every pair at chair speed v (P,) [s]."""
         if self.t_rec is not None:
             return self.t_rec
-        u = hand_speed_m_s(self.c, v)[:, None]
+        u = recovery.hand_speed_m_s(self.c, v)[:, None]
         return np.maximum(self.c.recovery_min_s, recovery.prepared_time(self.c.arm, self.prep, u, u))
 
     def __call__(self, v):
