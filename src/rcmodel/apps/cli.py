@@ -537,14 +537,19 @@ def _check_work(args) -> None:
                       search.MAX_SPRINT_WORK)
 
 
-def _defaults_note(args) -> str | None:
-    """The one line naming the fields of --athlete taken from the paper's dataset (or None)."""
-    if getattr(args, "athlete", None) is None:
-        return None
+def _notes(args) -> list[str]:
+    """Nothing silent: the line naming the fields of --athlete taken from the paper's dataset, and
+    how the push family reads the parameter set (rcmodel.model.push.settings)."""
     from rcmodel.inputs import origins
+    from rcmodel.model.push import settings
 
-    note = origins.defaults_note(load(args.athlete, getattr(args, "params", None))[0], args.athlete)
-    return note and f"rcmodel {args.command}: note: {note}"
+    out = []
+    if getattr(args, "athlete", None) is not None:
+        out.append(origins.defaults_note(load(args.athlete, getattr(args, "params", None))[0],
+                                         args.athlete))
+    if getattr(args, "model", None) == "push":
+        out += settings.notes(load(None, getattr(args, "params", None))[1])
+    return [f"rcmodel {args.command}: note: {n}" for n in out if n]
 
 
 def _check_outputs(args) -> None:
@@ -566,11 +571,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         _check_outputs(args)
-        note = _defaults_note(args)
+        notes = _notes(args)
         _check_work(args)
         status = args.func(args)
-        if note and status == 0:  # after the run (an error stays the one line of a failed run)
-            print(note, file=sys.stderr)
+        if status == 0:  # after the run (an error stays the one line of a failed run)
+            print("".join(n + "\n" for n in notes), end="", file=sys.stderr)
         return status
     except InputError as exc:
         text = " ".join(str(exc).split())  # one line, whatever the message holds

@@ -67,6 +67,7 @@ from rcmodel.errors import InputError, one_line
 from rcmodel.inputs import origins, safeyaml
 from rcmodel.inputs.config import PARAMETERS_DIR, Params, Setup
 from rcmodel.io import canonical, canonical_json, commit_files
+from rcmodel.model.push import settings as push_settings
 from rcmodel.report import kernel, markdown, notebook, tables
 from rcmodel.report.names import unique_slugs
 from rcmodel.studies.athlete import MODELS, athlete_result, models_of
@@ -339,6 +340,8 @@ def _run_locked(files, out, p, params, parsed, tpl, *, executor, quick, timeout_
         note = origins.defaults_note(j.setup, j.file) if j.setup is not None else None
         if note:
             say(f"{prog}: note: {note}")
+    for note in push_settings.notes(p) if model != "paper" else ():
+        say(f"{prog}: note: {note}")
     if parsed:
         return _run_grid(all_jobs, out, parsed, p, executor=executor, quick=quick,
                          progress=progress, prog=prog, model=model)

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rcmodel.errors import InputError
-from rcmodel.inputs.config import SECTIONS, Setup
+from rcmodel.inputs.config import SECTIONS, Setup, field_range
 
 #: Most points of one grid (all fields together): each point is two searches (about a second).
 MAX_GRID_POINTS = 2000
@@ -110,8 +110,22 @@ def _specs(grids: list[Grid]) -> str:
 
 
 def check_values(grids: list[Grid]) -> None:
-    """Refuse a value outside its field's range, whatever the athlete (one line naming --grid)."""
-    grid_points(Setup(name="--grid"), grids)
+    """Refuse a value outside its field's range, whatever the athlete (one line naming --grid).
+
+    For one coordinate of a pair the other is put at the far end of the field's range, so that only
+    an athlete's own pair can make it invalid (``limits.torso_deg[0]=50`` with a file's maximum of
+    45 deg: that athlete's error, which names its file).
+    """
+    probe = Setup(name="--grid")
+    for g in grids:
+        lo, hi = field_range(g.field)
+        for v in g.values:
+            value = v if g.index is None else ((v, hi) if g.index == 0 else (lo, v))
+            try:
+                probe.replace("--grid", **{g.field: value})
+            except InputError as exc:
+                why = str(exc).removeprefix("--grid: ")
+                raise InputError(f"--grid {g.spec} ({g.label}={v:g}): {why}") from None
 
 
 def _grid_changes(setup: Setup, grids: list[Grid], values: tuple[float, ...]) -> dict:

@@ -19,7 +19,9 @@ paper model's torso rules: the shoulder follows the pelvis and the torso angle b
     beta = ``seat.torso_deg`` throughout.
 
 (The paper model's ``step`` rule, a new beta at every degree of the rim, has no meaning for a push
-whose shoulder must stay put while the hand is on the rim; it is refused with one line.)
+whose shoulder must stay put while the hand is on the rim: a parameter set's ``step`` is read as
+``cycle``, with a note, :mod:`rcmodel.model.push.settings`; an explicit ``torso_rule="step"`` is
+refused with one line.)
 
 Each push's decision (the torso angle, the catch and the release) is greedy: at the speed v the
 chair has at the catch, the choice that maximises the rate of kinetic-energy gain over the coming
@@ -61,7 +63,7 @@ import numpy as np
 from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
-from rcmodel.model.push import recovery, stroke
+from rcmodel.model.push import recovery, settings, stroke
 from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
@@ -93,7 +95,9 @@ def _betas_deg(setup, torso_rule):
 
 
 def _torso_rule(params, torso_rule):
-    rule = torso_rule or params.torso_rule
+    """An explicit rule (``cycle`` or ``fixed``), else the set's, its ``step`` read as ``cycle``
+    (:mod:`rcmodel.model.push.settings`)."""
+    rule = torso_rule or settings.torso_rule(params)
     if rule not in TORSO_RULES:
         raise InputError(f"torso_rule = {rule!r}: the push-recovery sprint allows "
                          f"{', '.join(TORSO_RULES)} (a new beta at every degree would move the "
