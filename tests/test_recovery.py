@@ -97,3 +97,37 @@ def test_cli_long_json_has_the_rhythm_keys(capsys):
     assert {"recovery_time_s", "push_time_s", "hand_speed_catch_m_s", "catch_rule"} <= set(out)
     assert out["catch_rule"] == "matched"
     assert out["push_frequency_hz"] == pytest.approx(1 / (out["push_time_s"] + out["recovery_time_s"]))
+
+
+def test_the_measured_error_table_is_within_the_stated_bound():
+    """The file written by ``python -m rcmodel.studies.rhythm --write`` (the approximation against
+    the full solution) stays within APPROX_ERROR_BOUND, and most cases were solved."""
+    import pandas as pd
+
+    from rcmodel.studies import rhythm
+
+    df = pd.read_csv(rhythm.ERROR_TABLE)
+    e = rhythm.error_summary(df)
+    assert e["solved"] >= 0.75 * e["cases"] and e["cases"] >= 20
+    assert e["max_error"] <= recovery.APPROX_ERROR_BOUND
+    solved = df[df["converged"]]
+    np.testing.assert_allclose(solved["ratio"], solved["approx_s"] / solved["full_s"], rtol=1e-4)
+
+
+@pytest.mark.slow
+def test_the_error_table_is_reproduced(paper):
+    """Two rows of the written table recomputed (the approximation exactly, the full solution to
+    the optimiser's tolerance)."""
+    import pandas as pd
+
+    from rcmodel.studies import rhythm
+
+    setup, params = paper
+    new = rhythm.approximation_error(setup, params, speeds_m_s=(4.0,), fractions=((0.4, 0.6),))
+    old = pd.read_csv(rhythm.ERROR_TABLE)
+    old = old[(old["speed_m_s"] == 4.0)]
+    for (_, a), (_, b) in zip(new.iterrows(), old.iloc[[2, 6, 10]].iterrows(), strict=True):
+        assert (a["catch_node"], a["release_node"]) == (b["catch_node"], b["release_node"])
+        assert a["approx_s"] == pytest.approx(b["approx_s"], rel=1e-5)
+        if a["converged"] and b["converged"]:
+            assert a["full_s"] == pytest.approx(b["full_s"], rel=1e-3)

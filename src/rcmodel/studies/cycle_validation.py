@@ -326,5 +326,8 @@ def report(setup=None, params=None) -> Validation:
     texts["push_at_paper_best_t_100m_s"] = f"{cb['t_100m_s']:.2f}"
     best = races[races["distance_m"] == 100.0]["measured_s"]
     texts["fastest_100m_s"] = f"{best.min():.2f}"
+    from rcmodel.studies import rhythm
+
+    texts.update(rhythm.texts())           # the recovery approximation's measured error
     texts["slowest_100m_s"] = f"{best.max():.2f}"
     return Validation(paper=paper, cycle=cyc, push_table=table, race_table=races, texts=texts)

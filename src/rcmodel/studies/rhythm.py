@@ -4,7 +4,7 @@
 times, relative push time, arc, catch and release, the hand's speed at the catch, joint speeds)
 at cruising (the seat's shoulder) and through the 100 m (the seat's pelvis, the last complete
 push) beside the measured values of ``data/reference/propulsion_cycle.csv``
-(:mod:`rcmodel.studies.cycle_validation`). The recovery comes from the arm's dynamics
+(as :mod:`rcmodel.studies.cycle_validation` does). The recovery comes from the arm's dynamics
 (:mod:`rcmodel.model.push.recovery`); whatever it gives is shown, in or out of the measured band.
 
 :func:`approximation_error` solves the minimum-time recovery in full (collocation) and by the closed
@@ -18,8 +18,8 @@ import numpy as np
 import pandas as pd
 
 from rcmodel import paper
+from rcmodel.inputs.reference import REFERENCE_DIR
 from rcmodel.model.body.kinematics import travel_angle_deg
-from rcmodel.studies import cycle_validation
 
 #: (label, model key, measured quantity in propulsion_cycle.csv or None, unit)
 ROWS = (
@@ -35,6 +35,10 @@ ROWS = (
      "peak_shoulder_speed_push_deg_s", "deg/s"),
     ("peak elbow speed, push", "peak_elbow_speed_push_deg_s", "peak_elbow_speed_push_deg_s",
      "deg/s"),
+    ("shoulder speed, recovery (15/8 x mean)", "recovery_shoulder_speed_deg_s",
+     "peak_shoulder_speed_recovery_deg_s", "deg/s"),
+    ("elbow speed, recovery (15/8 x mean)", "recovery_elbow_speed_deg_s",
+     "peak_elbow_speed_recovery_deg_s", "deg/s"),
 )
 #: Hand speed at contact measured by Lewis et al. 2018 (posture-recovery.md sec. 3; frame and
 #: chair speed not stated): 7.2-9.3 m/s.
@@ -54,6 +58,8 @@ def _cruising(setup, params):
             "hand_speed_catch_m_s": r["hand_speed_catch_m_s"],
             "peak_shoulder_speed_push_deg_s": r["peak_joint_speed_deg_s"]["shoulder"],
             "peak_elbow_speed_push_deg_s": r["peak_joint_speed_deg_s"]["elbow"],
+            "recovery_shoulder_speed_deg_s": r["recovery_joint_speed_deg_s"]["shoulder"],
+            "recovery_elbow_speed_deg_s": r["recovery_joint_speed_deg_s"]["elbow"],
             "v_mean_m_s": r["v_mean_m_s"]}
 
 
@@ -74,12 +80,26 @@ def _sprint(setup, params):
             "t_100m_s": res.summary["t_100m_s"], "v_max_m_s": res.summary["v_max_m_s"]}
 
 
+def display(df: pd.DataFrame | None = None) -> pd.DataFrame:
+    """:func:`rhythm_table` as the book shows it (model values to 3 significant digits)."""
+    df = rhythm_table() if df is None else df
+
+    def fmt(v):
+        return "—" if not np.isfinite(v) else (f"{v:.3g}" if abs(v) < 100 else f"{v:.0f}")
+
+    out = df.copy()
+    for col in ("model, cruising", "model, 100 m (last push)"):
+        out[col] = out[col].map(fmt)
+    return out
+
+
 def _measured_text(r) -> str:
     """value ± SD, value (low–high) or the single value of one measured row."""
-    lo, hi = cycle_validation.spread_bounds(r)
     if np.isfinite(r["sd"]):
         return f"{r['value']:g} ± {r['sd']:g}"
-    return f"{r['value']:g} ({lo:.3g}–{hi:.3g})" if np.isfinite(r["low"]) else f"{r['value']:g}"
+    if np.isfinite(r["low"]):
+        return f"{r['value']:g} ({r['low']:.3g}–{r['high']:.3g})"
+    return f"{r['value']:g}"
 
 
 def rhythm_table(setup=None, params=None) -> pd.DataFrame:
@@ -89,14 +109,14 @@ def rhythm_table(setup=None, params=None) -> pd.DataFrame:
     if setup is None or params is None:
         setup, params = load()
     cr, sp = _cruising(setup, params), _sprint(setup, params)
-    df = cycle_validation.propulsion_cycle()
+    df = pd.read_csv(PROPULSION_CYCLE)
     rows = []
     for label, key, meas, unit in ROWS:
         if meas is None:
             lo, hi = HAND_SPEED_CONTACT_M_S
             text, src = f"{lo:g}–{hi:g} (frame not stated)", "Lewis et al. 2018 (A)"
         else:
-            m = cycle_validation.measured(meas, df)
+            m = df[df["quantity"] == meas]
             text = "; ".join(_measured_text(r) for _, r in m.iterrows()) or "not found"
             src = ", ".join(sorted(set(m["source_key"] + " (" + m["certainty"] + ")")))
         rows.append({"quantity": label, "unit": unit, "model, cruising": cr.get(key, np.nan),
@@ -139,3 +159,43 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=None,
                              "release_node": ri, "approx_s": ta, "full_s": tf, "converged": ok,
                              "ratio": ta / tf if ok else np.nan})
     return pd.DataFrame(rows)
+
+
+#: The measured error of the approximation (written by ``python -m rcmodel.studies.rhythm --write``).
+ERROR_TABLE = REFERENCE_DIR / "recovery_approximation.csv"
+#: The measured push-cycle numbers (:mod:`rcmodel.studies.cycle_validation` reads the same file).
+PROPULSION_CYCLE = REFERENCE_DIR / "propulsion_cycle.csv"
+
+
+def error_summary(df: pd.DataFrame | None = None) -> dict:
+    """Cases, solved cases and the approximation's ratio to the full solution (min, median, max)
+    and its largest and RMS relative error, from :func:`approximation_error`'s table (default: the
+    written file)."""
+    df = pd.read_csv(ERROR_TABLE) if df is None else df
+    r = df["ratio"].dropna().to_numpy()
+    return {"cases": int(len(df)), "solved": int(r.size), "ratio_min": float(r.min()),
+            "ratio_median": float(np.median(r)), "ratio_max": float(r.max()),
+            "max_error": float(np.abs(r - 1).max()), "rms_error": float(np.sqrt(np.mean((r - 1) ** 2)))}
+
+
+def texts() -> dict:
+    """The approximation's measured error as text for the book (``rec_*`` keys)."""
+    e = error_summary()
+    return {f"rec_{k}": (f"{v:.2f}" if isinstance(v, float) else str(v)) for k, v in e.items()}
+
+
+def _write(path=ERROR_TABLE) -> None:
+    from rcmodel import io
+
+    df = approximation_error()
+    df["shoulder_mm"] = df["shoulder_mm"].map(lambda p: f"{p[0]:g} {p[1]:g}")
+    io.write_atomic(path, df.round(6).to_csv(index=False))
+    print(f"wrote {path}: {error_summary(df)}")
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: python -m rcmodel.studies.rhythm --write")
+    _write()

@@ -42,7 +42,9 @@ Solved two ways:
     the eccentric bound, speeding-up segments with the velocity factor at half their top speed;
     T = max over the joints. Its error against :func:`solve` is measured by
     :func:`rcmodel.studies.rhythm.approximation_error` and stated in the book and in
-    :data:`APPROX_ERROR_BOUND` (tested); it neglects the coupling of the joints, so it is not a bound.
+    :data:`APPROX_ERROR_BOUND` (tested): on 24 cases (19 solved) it is 0.93-1.43 times the full
+    solution, median 1.14, RMS error 20 %, mostly longer (it neglects the joints' coupling, which
+    the full solution exploits); it is not a bound either way.
 
 Not modelled: the trunk's motion, the arm's abduction and the shoulder's 3-D motion (the recovery
 arc of real racers leaves the wheel's plane), the hand's clearance from the wheel, the wrist.
@@ -64,8 +66,10 @@ N_INTERVALS = 16
 #: Joint speeds are scaled by this in the collocation's unknowns [rad/s].
 W_SCALE = 10.0
 #: Largest relative error of :func:`approx_time` against :func:`solve` over the measured cases
-#: (:func:`rcmodel.studies.rhythm.approximation_error`); tests hold the approximation to it.
-APPROX_ERROR_BOUND = 0.75
+#: (:func:`rcmodel.studies.rhythm.approximation_error`, ``data/reference/recovery_approximation.csv``:
+#: 19 of 24 cases solved, approx / full 0.93-1.43, median 1.14, RMS error 20 %); tests hold the
+#: approximation to it.
+APPROX_ERROR_BOUND = 0.45
 
 
 @dataclass(frozen=True)

@@ -165,8 +165,9 @@ class _Decisions:
             bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
             q = (aa * G + bb).reshape(rows.size, -1)
         take = np.take_along_axis
+        ok = take(self.ok[rows], q, 1)
         s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        take(self.ok[rows], q, 1), self._pair_recovery(rows, q, vr))
+                        ok, self._pair_recovery(rows, q, vr, ok))
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -181,14 +182,20 @@ class _Decisions:
             edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
         return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
 
-    def _pair_recovery(self, rows, q, v):
-        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v``."""
+    def _pair_recovery(self, rows, q, v, ok):
+        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v`` (inf where not
+        a pair, ``ok`` False: those are never scored)."""
         if self.trec is not None:
             return np.take_along_axis(self.trec[rows], q, 1)
         c = self.t.c
-        u = recovery.hand_speed_m_s(c, v)[:, None]
-        prep = self.prep.take((rows[:, None], q))
-        return np.maximum(c.recovery_min_s, recovery.prepared_time(c.arm, prep, u, u))
+        if v.max(initial=0.0) <= 0:       # from rest the score does not depend on the recovery
+            return np.zeros(q.shape)
+        i, j = np.nonzero(ok)
+        out = np.full(q.shape, np.inf)
+        u = recovery.hand_speed_m_s(c, v[i])
+        prep = self.prep.take((rows[i], q[i, j]))
+        out[i, j] = np.maximum(c.recovery_min_s, recovery.prepared_time(c.arm, prep, u, u))
+        return out
 
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
