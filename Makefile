@@ -69,22 +69,23 @@ site-test: browser book-only
 	$(call run_pytest,-m "book or browser")
 
 # book/_ext/nbcache.py first clears the notebook cache (and the athlete reports) when src/,
-# data/ or the pinned stack changed: jupyter-cache itself hashes only the code cells. Then
-# book/_ext/buildstamp.py skips the sweep when its inputs (src/ with the report template, data/,
-# the pinned stack, the sweep's arguments) hash as at its last run, and the site build when those
-# and book/, _config.yml, _toc.yml do: an unchanged `make book` is a no-op.
+# data/ or the pinned stack changed: jupyter-cache itself hashes only the code cells. Then the
+# sweep keeps every athlete report whose inputs are unchanged (rcmodel sweep --resume),
+# book/_ext/buildstamp.py skips the grid sweep (which --resume does not cover) when its inputs
+# (src/, data/, the pinned stack, its arguments) hash as at its last run, and the site build when
+# those and book/, _config.yml, _toc.yml do: an unchanged `make book` is a no-op.
 STAMPED = $(BIN)/python book/_ext/buildstamp.py
 book: $(STAMP)
 	@start=$$(date +%s); \
 	$(BIN)/python book/_ext/nbcache.py clear-stale && \
-	{ $(STAMPED) fresh sweep $(SWEEP_WORDS) || $(MAKE) --no-print-directory sweep; } && \
+	$(MAKE) --no-print-directory sweep && \
 	{ $(STAMPED) fresh site || $(MAKE) --no-print-directory book-build; } && \
 	echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/$(SITE)/index.html"
 
 # The athlete reports (git-ignored) are made only when they are missing or out of date.
 book-only: $(STAMP)
 	$(BIN)/python book/_ext/nbcache.py clear-stale
-	@$(STAMPED) fresh sweep $(SWEEP_WORDS) || $(MAKE) --no-print-directory sweep
+	@$(MAKE) --no-print-directory sweep
 	@$(STAMPED) fresh site || $(MAKE) --no-print-directory book-build
 
 # nbcache execute runs the notebooks missing from the cache two at a time (the build would run
@@ -101,11 +102,13 @@ book-build: $(STAMP)
 SWEEP_GRID := data/athletes/paper.yaml --grid chair.pushrim_diameter_mm=330:410:20 \
 	--grid athlete.body_mass_kg=55,65
 SWEEP_ALL := data/athletes/*.yaml
-SWEEP_WORDS = "$(SWEEP_GRID)" "$(SWEEP_ALL)"
+# the reports: each kept when its inputs are unchanged (--resume); the grid: skipped when its
+# stamp matches (after a grid sweep the reports' summary is written again by the second line)
 sweep: $(STAMP)
-	$(BIN)/rcmodel sweep $(SWEEP_GRID) --out book/athletes --jobs 2
-	$(BIN)/rcmodel sweep $(SWEEP_ALL) --out book/athletes --jobs 2
-	@$(STAMPED) write sweep $(SWEEP_WORDS)
+	@$(STAMPED) fresh grid "$(SWEEP_GRID)" || { \
+	  $(BIN)/rcmodel sweep $(SWEEP_GRID) --out book/athletes --jobs 2 && \
+	  $(STAMPED) write grid "$(SWEEP_GRID)"; }
+	$(BIN)/rcmodel sweep $(SWEEP_ALL) --out book/athletes --jobs 2 --resume
 
 live: $(STAMP)
 	$(BIN)/voila book/interactive.ipynb --port=8866 --Voila.ip=127.0.0.1 --no-browser

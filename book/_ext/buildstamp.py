@@ -1,5 +1,5 @@
-"""Stamps that make an unchanged ``make book`` a no-op: the sweep and the site build are skipped
-when nothing they read has changed.
+"""Stamps that make an unchanged ``make book`` a no-op: the grid sweep and the site build are
+skipped when nothing they read has changed.
 
 Usage (the Makefile's book targets)::
 
@@ -8,12 +8,14 @@ Usage (the Makefile's book targets)::
 
 ``STAGE`` is one of:
 
-``sweep``
-    the athlete reports in ``book/athletes`` (``make sweep``). Its key hashes what the sweep reads:
-    ``src/`` (the package and the report template), ``data/``, ``requirements.txt`` and
-    ``pyproject.toml`` (the pinned stack) -- :func:`nbcache.inputs_key` -- plus the ``WORD`` s (the
-    sweep's command-line arguments, so a changed grid reruns it). The stamp lives in
-    ``book/athletes/.sweep.key``, which ``nbcache.py clear-stale`` removes with the reports.
+``grid``
+    the parameter grid's pages in ``book/athletes`` (the first line of ``make sweep``; the athlete
+    reports themselves are kept by ``rcmodel sweep --resume``, which does not cover a grid). Its
+    key hashes what the sweep reads: ``src/`` (the package and the report template), ``data/``,
+    ``requirements.txt`` and ``pyproject.toml`` (the pinned stack) -- :func:`nbcache.inputs_key`
+    -- plus the ``WORD`` s (the grid's command-line arguments, so a changed grid reruns it). The
+    stamp lives in ``book/athletes/.grid.key``, which ``nbcache.py clear-stale`` removes with the
+    reports.
 ``site``
     the HTML in ``_build/html`` (``make book-build``). Its key adds every file of ``book/`` (the
     pages, the extension, the athlete reports), ``_config.yml`` and ``_toc.yml``; the stamp lives
@@ -37,7 +39,7 @@ ROOT = nbcache.ROOT
 SITE_INPUTS = ("book", "_config.yml", "_toc.yml")
 #: stage -> (stamp file, a file that must exist for the stage's output to count as there)
 STAGES = {
-    "sweep": (Path("book/athletes/.sweep.key"), Path("book/athletes/index.md")),
+    "grid": (Path("book/athletes/.grid.key"), Path("book/athletes/index.md")),
     "site": (Path("_build/.site.key"), Path("_build/html/index.html")),
 }
 

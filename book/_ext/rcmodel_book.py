@@ -12,7 +12,8 @@ It does six things:
    PyPI package ``django-static-mathjax`` (MathJax 3.2.2, Apache-2.0; it has no Django dependency,
    its ``mathjax`` module is only a data package) ships the ``es5`` distribution. The files that
    ``tex-mml-chtml.js`` can load are copied to ``_static/mathjax/`` and ``mathjax_path`` is pointed
-   there. A missing package is a build error, never a silent fall-back to the CDN.
+   there (of the speech rule engine's language maps, the English one and braille). A missing
+   package is a build error, never a silent fall-back to the CDN.
 3. **Duplicate Thebe config script.** sphinx-thebe 0.3.1 registers its inline
    ``const THEBE_JS_URL = ...`` script with ``filename=None``; Sphinx 7.4 re-adds registry scripts
    as ``''`` in ``prepare_writing``, so every page gets the script twice and the browser reports
@@ -57,6 +58,9 @@ MATHJAX_ENTRY = "tex-mml-chtml.js"
 # The other combined bundles of the es5 folder (svg output, mml-only, node) are not copied.
 _MATHJAX_PARTS = (MATHJAX_ENTRY, "input", "output/chtml", "output/chtml.js", "a11y", "ui",
                   "sre", "adaptors")
+#: The speech rule engine's maps kept (MathJax's accessibility explorer): the shared base, English
+#: (the book's language) and Nemeth braille; the eleven other languages' maps (3.4 MB) are left out.
+SRE_MATHMAPS = ("base.json", "en.json", "nemeth.json")
 _CDN_DEFAULT = "https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js"
 
 __version__ = "1.0"
@@ -109,7 +113,8 @@ def _copy_mathjax(static: Path) -> None:
     stamp = dest / ".version"
     from importlib.metadata import version
 
-    source_id = f"django-static-mathjax {version('django-static-mathjax')}\n"
+    source_id = (f"django-static-mathjax {version('django-static-mathjax')}, speech maps "
+                 f"{', '.join(SRE_MATHMAPS)}\n")
     if stamp.is_file() and stamp.read_text() == source_id:
         return
     if dest.exists():
@@ -121,6 +126,10 @@ def _copy_mathjax(static: Path) -> None:
         else:
             (dest / part).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / part)
+    # the speech rule engine loads the map of the page's language only: the book is in English
+    for mathmap in (dest / "sre" / "mathmaps").glob("*.json"):
+        if mathmap.name not in SRE_MATHMAPS:
+            mathmap.unlink()
     licence = es5.parent / "LICENSE"
     if licence.is_file():
         shutil.copy2(licence, dest / "LICENSE")

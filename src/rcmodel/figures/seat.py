@@ -37,9 +37,9 @@ def seat_optima(free, wheel_top, scans, *, title=None) -> go.Figure:
         fig.add_hline(y=top, line={"color": "#ff7f0e", "dash": "dash"},
                       annotation_text=f"top of the wheel ({top:.0f} mm)",
                       annotation_position="top left")
-    marks = (("paper", "paper_shoulder_mm", "square-open"),
-             ("push", "push_shoulder_mm", "circle"),
-             ("cycle + wheel_top", "push_shoulder_mm", "diamond"))
+    marks = (("paper model", "paper_shoulder_mm", "square-open"),
+             ("push–recovery model", "push_shoulder_mm", "circle"),
+             ("push–recovery, shoulder under the wheel top", "push_shoulder_mm", "diamond"))
     # the legend: one entry per athlete (its colour; a click hides all its marks), then one grey
     # key entry per mark (which model, which constraint), not athletes x marks entries
     for i, (f, w) in enumerate(zip(free, wheel_top, strict=True)):
@@ -118,7 +118,7 @@ def recovery_sensitivity(table, band_hz, *, default_s=None, measured_s=None,
         row, col = k // 2 + 1, k % 2 + 1
         fig.add_trace(go.Scatter(x=table["recovery_min_s"], y=table[q], mode="lines+markers",
                                  marker={"color": "black", "size": 7}, line={"color": "black"},
-                                 name="cycle model", showlegend=k == 0, legendgroup="model"),
+                                 name="push–recovery model", showlegend=k == 0, legendgroup="model"),
                       row=row, col=col)
         for x, label, dash in ((default_s, "default", "dash"), (measured_s, "measured", "dot")):
             if x is not None:

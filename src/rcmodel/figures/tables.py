@@ -22,6 +22,7 @@ from __future__ import annotations
 import html
 import math
 import numbers
+import re
 
 #: Unit suffix -> (header unit, decimals). Longest suffixes first (``_m_s2`` before ``_m_s``).
 UNITS: tuple[tuple[str, str, int], ...] = (
@@ -34,13 +35,16 @@ _WRITTEN = {"deg": 0, "m/s^2": 2, "-": None, "%": 1}
 #: Significant digits of a number whose column has no unit.
 PLAIN_DIGITS = 3
 MISSING = "–"
+#: Text a study already formatted as a number ("8.60", "+2.7%", "-200 mm"): right-aligned too.
+_NUMBER_TEXT = re.compile(r"^[+\-−]?\d[\d.,]*(e[+\-]?\d+)?\s?(%|mm|deg|°|m/s|s|Hz|J)?$")
 _STYLE = ("<style>.rcmodel-table{max-width:100%;margin:0.5em 0 1em}.rcmodel-scroll{overflow-x:auto}"
           ".rcmodel-table table{border-collapse:collapse;font-size:0.9em;width:auto}"
           ".rcmodel-table th,.rcmodel-table td{padding:0.3em 0.7em;border-bottom:1px solid "
           "#ddd;vertical-align:top}.rcmodel-table th{font-weight:600;text-align:left;"
           "border-bottom:2px solid #999}.rcmodel-table td.num{text-align:right;"
           "font-variant-numeric:tabular-nums;white-space:nowrap}"
-          ".rcmodel-table caption{caption-side:top;text-align:left;font-style:italic}</style>")
+          ".rcmodel-table caption{caption-side:top;text-align:left;font-style:italic}"
+          ".rcmodel-table td.name{min-width:11em}</style>")
 
 
 def header(name) -> tuple[str, int | None]:
@@ -74,7 +78,8 @@ def cell(value, decimals: int | None = None, sig: int = PLAIN_DIGITS) -> tuple[s
     if isinstance(value, (list, tuple)):
         parts = [cell(v, decimals, sig)[0] for v in value]
         return "(" + ", ".join(parts) + ")", False
-    return str(value), False
+    text = str(value)
+    return text, bool(_NUMBER_TEXT.match(text))
 
 
 class Table:
@@ -117,10 +122,15 @@ def show(df, *, digits: dict | None = None, caption: str | None = None, index: b
         parts.append(f"<caption>{html.escape(caption)}</caption>")
     parts.append("<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in heads)
                  + "</tr></thead><tbody>")
+    # a first column of long text (what each row is) keeps a readable width beside many numbers
+    named = bool(rows) and not any(r[0][1] for r in rows) and max(len(r[0][0]) for r in rows) > 24
+
+    def td(k, text, num):
+        cls = "num" if num else ("name" if k == 0 and named else "")
+        return f'<td class="{cls}">{html.escape(text)}</td>' if cls else f"<td>{html.escape(text)}</td>"
+
     for row in rows:
-        parts.append("<tr>" + "".join(
-            f'<td class="num">{html.escape(t)}</td>' if num else f"<td>{html.escape(t)}</td>"
-            for t, num in row) + "</tr>")
+        parts.append("<tr>" + "".join(td(k, t, num) for k, (t, num) in enumerate(row)) + "</tr>")
     parts.append("</tbody></table></div>")
     widths = [max([len(h)] + [len(r[i][0]) for r in rows]) for i, h in enumerate(heads)]
     plain = "\n".join("  ".join(t.ljust(w) for t, w in zip(line, widths, strict=True))

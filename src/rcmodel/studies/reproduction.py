@@ -29,15 +29,28 @@ def gap(model: float, paper_value: float, unit: str) -> str:
     return f"{model / paper_value - 1:+.1%}"
 
 
+#: How the reproduction table prints a value of each unit (positions and angles whole, as the paper
+#: gives them; speeds and times to 0.01).
+UNIT_FORMAT = {"mm": "{:.0f}", "deg": "{:.0f}", "m/s": "{:.2f}", "s": "{:.2f}"}
+
+
+def _value(x, unit: str) -> str:
+    import pandas as pd
+
+    return "" if pd.isna(x) else UNIT_FORMAT.get(unit, "{:.4g}").format(x)
+
+
 def display_table(table, param_sets=("literature", "calibrated")):
-    """The reproduction table as printed: quantity [unit], paper, and per set value and error."""
+    """The reproduction table as printed: quantity [unit], paper, and per set value and error,
+    each value at its unit's precision (:data:`UNIT_FORMAT`)."""
     import pandas as pd
 
     shown = pd.DataFrame({"quantity": table["quantity"] + " [" + table["unit"] + "]",
-                          "paper": table["paper"].map("{:.4g}".format)})
+                          "paper": [_value(x, u) for x, u in zip(table["paper"], table["unit"],
+                                                                  strict=True)]})
     for name in param_sets:
         if name in table:
-            shown[name] = table[name].map(lambda x: "" if pd.isna(x) else f"{x:.4g}")
+            shown[name] = [_value(x, u) for x, u in zip(table[name], table["unit"], strict=True)]
             shown[f"{name} error"] = [gap(r[name], r["paper"], r["unit"])
                                       for _, r in table.iterrows()]
     return shown
