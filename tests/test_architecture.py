@@ -24,7 +24,7 @@ MAX_LINES = 600
 #: below it. The shared modules (rank 0) may be imported from anywhere and import no other layer.
 LAYERS = {"errors": 0, "io": 0, "paper": 0, "chunks": 0, "nomenclature": 0,
           "inputs": 1, "model": 2, "studies": 3,
-          "figures": 4, "report": 4, "apps": 5}
+          "figures": 4, "report": 4, "apps": 5, "__main__": 5}   # __main__: python -m rcmodel (the CLI)
 #: The interactive page belongs to the widgets (apps): it may hold the callbacks the app needs.
 PAGES_WITH_CODE = {"interactive.ipynb"}
 
