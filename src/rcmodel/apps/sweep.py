@@ -508,13 +508,16 @@ def write_grid(job: Job, rows: list[dict], labels: list[str], out: Path, params:
     """The grid's table (CSV, JSON, a book page) and figure (Plotly JSON and an HTML div)."""
     import plotly.io as pio
 
+    from rcmodel.figures import renderer
     from rcmodel.figures.grid import grid_figure
 
     stem = f"{job.slug}-grid"
     fig = grid_figure(rows, labels, title=f"{job.name}: parameter sweep over {', '.join(labels)}")
+    # the book's figure rules (the page embeds this div as it is): title clear of the modebar
+    fig.update_layout(renderer.clear_of_the_modebar(fig.layout.to_plotly_json()))
     html = pio.to_html(fig, include_plotlyjs=False, include_mathjax=False, full_html=False,
                        default_width="100%", default_height=520, div_id=f"{stem}-figure",
-                       validate=False)
+                       validate=False, config=renderer.MODEBAR_CONFIG)
     columns = list(rows[0].keys()) if rows else []
     doc = {"athlete": job.name, "file": Path(job.file).name, "grid": labels,
            "params": params.name, "quick": bool(quick), "rows": rows,

@@ -61,9 +61,10 @@ MODEBAR_CONFIG = {"displaylogo": False,
 
 
 #: Height of the modebar's strip at the top of a figure [px]: a title starts below it.
-MODEBAR_PX = 34
-#: Characters of a title line before it is wrapped (a ~750 px content column at 17 px type).
-TITLE_CHARS = 72
+MODEBAR_PX = 40
+#: Characters of a title line before it is wrapped: at 17 px type, a line that ends before the
+#: modebar (about 120 px wide) of a figure in the ~750 px content column.
+TITLE_CHARS = 62
 _TITLE_LINE_PX = 22
 
 
@@ -88,7 +89,8 @@ def clear_of_the_modebar(layout: dict) -> dict:
     text = _wrap(str(title["text"]))
     lines = text.count("<br") + 1
     height = float(layout.get("height") or 525)
-    title = {**title, "text": text, "x": 0.0, "xref": "paper", "xanchor": "left",
+    # from the figure's left edge (not the plot's: long axis labels would push it off the right)
+    title = {**title, "text": text, "x": 0.02, "xref": "container", "xanchor": "left",
              "y": 1 - MODEBAR_PX / height, "yref": "container", "yanchor": "top"}
     # subplot titles sit just above the plots, inside the top margin: room for them too
     above = any(a.get("yref") == "paper" and float(a.get("y") or 0) >= 0.98
