@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from rcmodel import io, paper
+from rcmodel.apps import athlete_cmd, clihelp
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import Setup, load
 from rcmodel.inputs.safeyaml import show
@@ -211,7 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "the speed trace (t_s, distance_m, v_m_s, phase)")
     p.set_defaults(func=cmd_sprint)
     _add_seat(sub)
-    return parser
+    athlete_cmd.add_parser(sub, clihelp.Formatter)
+    return clihelp.document(parser)
 
 
 def _add_seat(sub) -> None:
@@ -568,6 +570,8 @@ MAX_MESSAGE_CHARS = 1000
 
 def main(argv=None) -> int:
     parser = build_parser()
+    if not (sys.argv[1:] if argv is None else argv):
+        return clihelp.bare(parser)
     args = parser.parse_args(argv)
     try:
         _check_outputs(args)
