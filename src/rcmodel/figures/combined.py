@@ -12,6 +12,26 @@ import plotly.graph_objects as go
 from rcmodel import paper
 
 
+def _cell(key: str, value: float) -> str:
+    """A number at its unit's precision (positions and angles whole, speeds and times 0.01)."""
+    if key.endswith(("_mm", "_deg")):
+        return f"{value:.0f}"
+    if key.endswith(("_m_s", "_s")):
+        return f"{value:.2f}"
+    return f"{value:.3g}"
+
+
+def _lines(label: str, width: int = 40) -> str:
+    lines, line = [], ""
+    for part in label.split("; "):
+        if line and len(line) + len(part) + 2 > width:
+            lines.append(line + ";")
+            line = part
+        else:
+            line = f"{line}; {part}" if line else part
+    return "<br>".join(lines + [line])
+
+
 def hits_grid(record: dict, labels: dict, *, title=None) -> go.Figure:
     """One row per recalibrated combination, one column per compared number: green where the
     number is within tolerance, grey where not; the model's value in each cell.
@@ -21,9 +41,11 @@ def hits_grid(record: dict, labels: dict, *, title=None) -> go.Figure:
     keys = list(labels)
     finals = record["final"]
     z = [[1 if k in r["hits"] else 0 for k in keys] for r in finals]
-    text = [[("" if r["numbers"].get(k) is None else f"{r['numbers'][k]:.4g}") for k in keys]
+    text = [[("" if r["numbers"].get(k) is None else _cell(k, r["numbers"][k])) for k in keys]
             for r in finals]
-    rows = [f"{r['score']}/{len(keys)}: {r['label']}" for r in finals]
+    # each combination's label on lines of ~40 characters (split at its "; "): one long line per
+    # row took most of the width and left the cells unreadably narrow
+    rows = [f"{r['score']}/{len(keys)}: " + _lines(r["label"]) for r in finals]
     fig = go.Figure(go.Heatmap(
         z=z, x=[labels[k] for k in keys], y=rows, text=text, texttemplate="%{text}",
         colorscale=[[0, "#e0e0e0"], [1, "#74c476"]], zmin=0, zmax=1, showscale=False,
