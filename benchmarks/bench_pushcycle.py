@@ -12,7 +12,9 @@ timed in the same run:
   by position, timed on a sample and scaled;
 * one 100 m race from rest (:func:`rcmodel.model.push.sprint.simulate` at the pelvis (100, 50) mm)
   <= 200 ms; reference: the same race re-integrated push by push with ``solve_ivp``
-  (``tests/_push_reference.py``, given the model's decisions).
+  (``tests/_push_reference.py``, given the model's decisions);
+* ``rcmodel sprint --model push --optimise`` (issue 23: 45.7 s and 3.0 GB before) <= 10 s and
+  <= 1 GB peak memory, timed as a child process (printed also as a multiple of one race).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
@@ -35,7 +37,9 @@ from rcmodel.model.search import grid_mm
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import _push_reference  # noqa: E402  (the test-only reference race)
 
-TARGETS_S = {"cycle": 0.050, "map": 10.0, "race": 0.200}
+TARGETS_S = {"cycle": 0.050, "map": 10.0, "race": 0.200, "optimise": 10.0}
+#: Peak memory of ``rcmodel sprint --model push --optimise`` (issue 23: 3.0 GB before) [bytes].
+OPTIMISE_MEMORY_B = 1024 ** 3
 
 
 CPU = {}
@@ -101,6 +105,20 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
     return x1, t_push
 
 
+def optimise_command():
+    """Wall time [s] and peak resident memory [bytes] of ``rcmodel sprint --model push
+    --optimise --json`` in a child process (its progress lines go to stderr, discarded)."""
+    import resource
+    import subprocess
+
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "rcmodel.apps.cli", "sprint", "--model", "push",
+                    "--optimise", "--json"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    return wall, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+
+
 def main() -> int:
     setup, params = load()
     ok = True
@@ -144,6 +162,12 @@ def main() -> int:
           f"{TARGETS_S['race'] * 1e3:.0f} ms); solve_ivp reference {t_rref:.1f} s, ratio "
           f"{t_rref / t_race:.0f}x; t_100m {t_m:.4f} vs {t_r:.4f} s")
     ok &= t_race <= TARGETS_S["race"] and abs(t_m - t_r) < 1e-3
+    # --- the sprint's pelvis search, as a user runs it ---------------------------------------
+    t_opt, rss = optimise_command()
+    print(f"rcmodel sprint --model push --optimise: {t_opt:.1f} s (target "
+          f"{TARGETS_S['optimise']:.0f} s, {t_opt / t_race:.0f} single races), peak memory "
+          f"{rss / 1024 ** 2:.0f} MB (target {OPTIMISE_MEMORY_B / 1024 ** 2:.0f} MB)")
+    ok &= t_opt <= TARGETS_S["optimise"] and rss <= OPTIMISE_MEMORY_B
     print(f"load average {open('/proc/loadavg').read().split()[0]}; CPU time of the timed runs: "
           + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in CPU.items())
           + " (the map runs on threads: its CPU time adds up the cores)")

@@ -415,8 +415,11 @@ def pair_recovery(t: PushTerms, c_i, r_i, v_m_s=None):
     """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
     ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
     rows = np.arange(t.q.shape[0])[:, None]
-    v = None if v_m_s is None else np.asarray(v_m_s, float)[:, None]
-    return recovery.state_recovery(t, rows, c_i, r_i, v)
+    if t.c.recovery_rule != "dynamics":
+        return recovery.state_recovery(t, rows, c_i, r_i, None)
+    u = recovery.hand_speed_m_s(t.c, np.asarray(v_m_s, float))[:, None]
+    prep = recovery.pair_prepared(t, c_i, r_i)
+    return np.maximum(t.c.recovery_min_s, recovery.prepared_time(t.c.arm, prep, u, u))
 
 
 class _Balance:
