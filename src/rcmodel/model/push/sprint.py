@@ -111,20 +111,21 @@ class _Decisions:
     ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
     :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
     (:func:`rcmodel.model.push.stroke.choose_contact`'s pair grids). The recovery times of every
-    grid pair are speed-independent and computed once. Each call scores the torso rows within
-    +-:data:`BETA_WINDOW` of a position's previous best (all rows at the first call, every
-    :data:`FULL_EVERY` calls, and again with all rows for a position whose best lands on the edge
-    of its window), so that the search costs a few rows per position.
+    grid pair are computed once (``dynamics``: a line in the speed, :func:`_recovery_fit`).
+    Each call scores the torso rows within +-:data:`BETA_WINDOW` of a position's previous best
+    (all rows at the first call, every :data:`FULL_EVERY` calls, and again with all rows for a
+    position whose best lands on the edge of its window), so that the search costs a few rows per
+    position.
     """
 
     def __init__(self, t: stroke.PushTerms, n_pos: int, n_beta: int):
         self.t, self.P, self.B = t, n_pos, n_beta
         self.W = min(2 * BETA_WINDOW + 1, n_beta)
         self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
-        # the dynamics recovery depends on the speed: computed per call for the scored pairs
         dyn = t.c.recovery_rule == "dynamics"
         self.trec = None if dyn else stroke.pair_recovery(t, self.c_i, self.r_i)
-        self.prep = recovery.pair_prepared(t, self.c_i, self.r_i) if dyn else None
+        if dyn:
+            self.rec_fit = _recovery_fit(t, self.c_i, self.r_i, self.ok)
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -140,7 +141,10 @@ class _Decisions:
         with np.errstate(divide="ignore", invalid="ignore"):
             gain = work - f * (dist + vv * trec)
             rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
-        return np.where(ok & (gain > 0), rate, -np.inf)
+        # from rest a push must gain energy; under way the best push is taken even where the
+        # constant-speed estimate says it no longer gains (the plateau of top speed: the race's
+        # own dynamics, not the estimate, decide whether the chair slows)
+        return np.where(ok & np.isfinite(gain) & ((gain > 0) | (vv > 0)), rate, -np.inf)
 
     def _search(self, pos, v, full):
         """Best (beta, coarse pair index, score) of positions ``pos`` at speeds ``v``.
@@ -187,15 +191,12 @@ class _Decisions:
         a pair, ``ok`` False: those are never scored)."""
         if self.trec is not None:
             return np.take_along_axis(self.trec[rows], q, 1)
-        c = self.t.c
         if v.max(initial=0.0) <= 0:       # from rest the score does not depend on the recovery
             return np.zeros(q.shape)
-        i, j = np.nonzero(ok)
-        out = np.full(q.shape, np.inf)
-        u = recovery.hand_speed_m_s(c, v[i])
-        prep = self.prep.take((rows[i], q[i, j]))
-        out[i, j] = np.maximum(c.recovery_min_s, recovery.prepared_time(c.arm, prep, u, u))
-        return out
+        t0, t1, v_lim = (np.take_along_axis(a[rows], q, 1) for a in self.rec_fit)
+        vv = v[:, None]
+        return np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
+                        np.inf)
 
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
@@ -408,6 +409,30 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                     reason[p], alive[p] = "stalled", False
     return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_finish_m_s=v_fin, pushes=n_push,
                  reason=reason, trace=trace, rows=rows)
+
+
+#: Chair speeds [m/s] at which the decisions' recovery times are evaluated, then drawn as a line
+#: in the speed (the chosen push's own recovery is computed in full, :func:`_dynamic_recovery`).
+FIT_SPEEDS_M_S = (3.0, 7.0)
+
+
+def _recovery_fit(t, c_i, r_i, ok):
+    """(T_0, T_1, v_lim) per grid pair: the ``dynamics`` recovery at constant chair speed v as
+    T_0 + T_1 v through its values at :data:`FIT_SPEEDS_M_S` (below the pair's fastest matchable
+    catch speed v_lim: there at 95 % of v_lim and half of that), for the decisions' estimate."""
+    c = t.c
+    i, j = np.nonzero(ok)                                  # the real pairs only
+    prep = recovery.state_prepared(t, i, c_i[i, j], r_i[i, j])
+    v_lim = recovery.catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
+    v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
+    v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
+    t_a, t_b = (recovery.prepared_time(c.arm, prep, recovery.hand_speed_m_s(c, v),
+                                       recovery.hand_speed_m_s(c, v)) for v in (v_a, v_b))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
+    t0, t1, lim = np.full(ok.shape, np.inf), np.zeros(ok.shape), np.full(ok.shape, -np.inf)
+    t0[i, j], t1[i, j], lim[i, j] = t_a - slope * v_a, slope, v_lim
+    return t0, t1, lim
 
 
 def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
