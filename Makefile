@@ -12,7 +12,7 @@ define run_pytest
 	  exit $$rc; }
 endef
 
-.PHONY: help install browser bytecode test lint unit slow pytest nbtest site-test book book-only \
+.PHONY: help install browser bytecode test lint unit slow pytest nbval nbtest site-test book book-only \
 	book-build live sweep bench clean
 
 help:
@@ -32,10 +32,11 @@ $(STAMP): requirements.txt pyproject.toml
 install: $(STAMP)
 
 # make test: the browser first (so a missing one stops the run before the long part), linters,
-# unit tests (<= 60 s), the slow group, then the book built once (the sweep once if its reports
-# are missing, every notebook executed once through jupyter-cache) and tested as it will be
-# published: the executed notebooks' outputs, then the site in a browser.
-test: browser lint bytecode unit slow site-test
+# unit tests (<= 60 s), the slow group, the notebooks' headline numbers under nbval, then the book
+# built once (the sweep once if its reports are missing, every notebook executed once through
+# jupyter-cache) and tested as it will be published: the executed notebooks against their
+# sources, then the site in a browser.
+test: browser lint bytecode unit slow nbval site-test
 
 # Debian's chromium for the browser tests (or RCMODEL_CHROMIUM): installed with apt-get when
 # missing and run as root; otherwise one line with the command to run, and exit 2.
@@ -61,8 +62,18 @@ slow: $(STAMP)
 
 pytest: unit slow
 
-# the notebooks' output checks read the executed copies of the book build (no second execution)
-nbtest: book-only
+# pytest --nbval-lax: every book notebook and the athlete-report template (prepared by papermill
+# with the packaged athlete) executed by nbval, whose cells tagged nbval-check-output (the
+# headline numbers) must print the outputs stored in them (python book/_ext/nbval_outputs.py
+# store writes those). Two notebooks at a time, each on one worker (--dist loadfile: nbval runs a
+# notebook's cells in order in one kernel).
+NBVAL_REPORT := _build/nbval/athlete_report.ipynb
+nbval: $(STAMP)
+	@$(BIN)/python book/_ext/nbval_outputs.py prepare-report $(NBVAL_REPORT)
+	$(call run_pytest,-n 2 --dist loadfile --nbval-lax book/*.ipynb $(NBVAL_REPORT))
+
+# nbval, then the executed copies of the book build against their sources
+nbtest: nbval book-only
 	$(call run_pytest,-m book tests/test_notebooks.py)
 
 site-test: browser book-only
