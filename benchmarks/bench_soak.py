@@ -10,8 +10,10 @@ run: the same sweeps of the first :data:`N_SMALL` athletes. Figures and targets:
 
 * memory flat in the number of athletes: peak tree memory of the large sweep at most
   :data:`MEMORY_RATIO` x that of the small one;
-* time linear: wall time per athlete of the large sweep at most :data:`TIME_RATIO` x that of the
-  small one;
+* time linear: within the large sweep, the pace of its second half of reports (time between
+  report commits, from their files' mtimes) at most :data:`TIME_RATIO` x that of its first half,
+  and its wall time per athlete at most :data:`TIME_RATIO` x the small sweep's (which carries the
+  same fixed start-up: processes, workers, kernels, so it is the slower per athlete);
 * none lost: every athlete has its report, its result and its inputs file, one summary row each,
   exit 0;
 * the same bytes: the Dask sweep's per-athlete files equal the local sweep's, and those equal
@@ -143,6 +145,15 @@ def differing(a: dict[str, bytes], b: dict[str, bytes]) -> list[str]:
     return [n for n in a if a[n] != b.get(n) or not a[n]]
 
 
+def pace_ratio(out: Path) -> float:
+    """Seconds per report in the second half of a sweep over those in its first half (the
+    reports' commit times); 1 for a sweep whose pace holds, above 1 for one that slows down."""
+    t = sorted(p.stat().st_mtime for p in out.glob("*.ipynb"))
+    half = len(t) // 2
+    first, second = (t[half - 1] - t[0]) / (half - 1), (t[-1] - t[half]) / (len(t) - half - 1)
+    return second / first if first > 0 else float("inf")
+
+
 def lost(run: dict, slugs: list[str]) -> list[str]:
     missing = [n for n, data in athlete_files(run["out"], slugs).items() if not data]
     with open(run["out"] / "summary.csv", encoding="utf-8") as fh:
@@ -195,8 +206,12 @@ def main() -> int:
                 if r["rc"] != 0:
                     print("    stderr: " + r["stderr"][-1500:].replace("\n", "\n    "))
             mem, per = large["peak_mib"] / small["peak_mib"], large["per_athlete_s"] / small["per_athlete_s"]
-            mem_ok, time_ok = mem <= MEMORY_RATIO, per <= TIME_RATIO
+            pace = pace_ratio(large["out"])
+            mem_ok, time_ok = mem <= MEMORY_RATIO, per <= TIME_RATIO and pace <= TIME_RATIO
             ok &= mem_ok and time_ok
+            print(f"  {kind}: pace of the {N_LARGE}-athlete sweep, second half / first half of its "
+                  f"reports = {pace:.2f} (target <= {TIME_RATIO}: "
+                  f"{'met' if pace <= TIME_RATIO else 'MISSED'})")
             print(f"  {kind}: peak memory {N_LARGE} / {N_SMALL} athletes = {mem:.2f} (target <= "
                   f"{MEMORY_RATIO}: {'met' if mem_ok else 'MISSED'}); time per athlete "
                   f"{N_LARGE} / {N_SMALL} = {per:.2f} (target <= {TIME_RATIO}: "
