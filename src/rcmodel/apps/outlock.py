@@ -77,18 +77,24 @@ def acquire(out: Path, *, what: str = "--out") -> FolderLock:
     path = Path(out) / LOCK_NAME
     if fcntl is None:  # pragma: no cover - not POSIX
         return FolderLock(path, None)
+    shown = str(out)[:200]
     for _ in range(100):
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            raise InputError(f"{what} {shown}: cannot create its lock file {LOCK_NAME} "
+                             f"({exc.strerror or type(exc).__name__})") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = holder_text(_read(fd))
             os.close(fd)
-            raise InputError(f"{what} {str(out)[:200]}: another sweep is writing there ({holder}); "
+            raise InputError(f"{what} {shown}: another sweep is writing there ({holder}); "
                              f"wait for it to end or give another {what}") from None
-        except OSError:
+        except OSError as exc:   # a file system without locks
             os.close(fd)
-            raise
+            raise InputError(f"{what} {shown}: cannot lock {LOCK_NAME} there "
+                             f"({exc.strerror or type(exc).__name__})") from None
         try:
             mine = os.fstat(fd).st_ino == os.stat(path).st_ino
         except FileNotFoundError:
@@ -102,5 +108,5 @@ def acquire(out: Path, *, what: str = "--out") -> FolderLock:
         os.lseek(fd, 0, os.SEEK_SET)
         os.write(fd, (json.dumps(info) + "\n").encode("utf-8"))
         return FolderLock(path, fd)
-    raise InputError(f"{what} {str(out)[:200]}: its lock file keeps changing; another sweep is "
+    raise InputError(f"{what} {shown}: its lock file keeps changing; another sweep is "
                      "starting and ending there")
