@@ -499,3 +499,40 @@ def pair_prepared(t, c_i, r_i, rows=None) -> Prepared:
     rows = np.arange(t.q.shape[0])[:, None] if rows is None else np.asarray(rows)[:, None]
     return prepare(t.c.arm, t.beta_rad[rows], t.q[rows, 2 * r_i], t.q[rows, 2 * c_i],
                             t.a[rows, 2 * r_i], t.a[rows, 2 * c_i])
+
+
+#: Chair speeds [m/s] at which the decisions' recovery times are evaluated, then drawn as a line
+#: in the speed by :func:`speed_line`.
+FIT_SPEEDS_M_S = (3.0, 7.0)
+
+
+def speed_line(t, c_i, r_i, ok):
+    """(T_0, T_1, v_lim) per grid pair: the ``dynamics`` recovery at constant chair speed v as
+    T_0 + T_1 v through its values at :data:`FIT_SPEEDS_M_S` (below the pair's fastest matchable
+    catch speed v_lim: there at 95 % of v_lim and half of that; inf above v_lim), for the searches
+    over many candidate pairs (the sprint's decisions, the cruise's coarse scan; the chosen pair's
+    own recovery is then computed in full). ``t``: push terms, pairs (P, Q), ``ok`` their mask."""
+    c = t.c
+    i, j = np.nonzero(ok)                                  # the real pairs only
+    prep = state_prepared(t, i, c_i[i, j], r_i[i, j])
+    v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
+    v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
+    v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
+    t_a, t_b = (prepared_time(c.arm, prep, hand_speed_m_s(c, v),
+                                       hand_speed_m_s(c, v)) for v in (v_a, v_b))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
+    t0, t1, lim = np.full(ok.shape, np.inf), np.zeros(ok.shape), np.full(ok.shape, -np.inf)
+    t0[i, j], t1[i, j], lim[i, j] = t_a - slope * v_a, slope, v_lim
+    return t0, t1, lim
+
+
+def pair_recovery(t, c_i, r_i, v_m_s=None):
+    """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
+    ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
+    rows = np.arange(t.q.shape[0])[:, None]
+    if t.c.recovery_rule != "dynamics":
+        return state_recovery(t, rows, c_i, r_i, None)
+    u = hand_speed_m_s(t.c, np.asarray(v_m_s, float))[:, None]
+    prep = pair_prepared(t, c_i, r_i)
+    return np.maximum(t.c.recovery_min_s, prepared_time(t.c.arm, prep, u, u))

@@ -111,7 +111,8 @@ class _Decisions:
     ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
     :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
     (:func:`rcmodel.model.push.stroke.choose_contact`'s pair grids). The recovery times of every
-    grid pair are computed once (``dynamics``: a line in the speed, :func:`_recovery_fit`).
+    grid pair are computed once (``dynamics``: a line in the speed,
+    :func:`rcmodel.model.push.recovery.speed_line`).
     Each call scores the torso rows within +-:data:`BETA_WINDOW` of a position's previous best
     (all rows at the first call, every :data:`FULL_EVERY` calls, and again with all rows for a
     position whose best lands on the edge of its window), so that the search costs a few rows per
@@ -123,9 +124,9 @@ class _Decisions:
         self.W = min(2 * BETA_WINDOW + 1, n_beta)
         self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
         dyn = t.c.recovery_rule == "dynamics"
-        self.trec = None if dyn else stroke.pair_recovery(t, self.c_i, self.r_i)
+        self.trec = None if dyn else recovery.pair_recovery(t, self.c_i, self.r_i)
         if dyn:
-            self.rec_fit = _recovery_fit(t, self.c_i, self.r_i, self.ok)
+            self.rec_fit = recovery.speed_line(t, self.c_i, self.r_i, self.ok)
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
@@ -213,7 +214,7 @@ class _Decisions:
         # +-1 coarse step around the best pair, at 1 node
         sub = self.t.rows(rows)
         c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
-        trec = stroke.pair_recovery(sub, c_i, r_i, v)
+        trec = recovery.pair_recovery(sub, c_i, r_i, v)
         s = self._score(rows, v, cum, c_i, r_i, ok, trec)
         j = np.argmax(s, 1)
         m = np.arange(len(pos))
@@ -409,30 +410,6 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                     reason[p], alive[p] = "stalled", False
     return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_finish_m_s=v_fin, pushes=n_push,
                  reason=reason, trace=trace, rows=rows)
-
-
-#: Chair speeds [m/s] at which the decisions' recovery times are evaluated, then drawn as a line
-#: in the speed (the chosen push's own recovery is computed in full, :func:`_dynamic_recovery`).
-FIT_SPEEDS_M_S = (3.0, 7.0)
-
-
-def _recovery_fit(t, c_i, r_i, ok):
-    """(T_0, T_1, v_lim) per grid pair: the ``dynamics`` recovery at constant chair speed v as
-    T_0 + T_1 v through its values at :data:`FIT_SPEEDS_M_S` (below the pair's fastest matchable
-    catch speed v_lim: there at 95 % of v_lim and half of that), for the decisions' estimate."""
-    c = t.c
-    i, j = np.nonzero(ok)                                  # the real pairs only
-    prep = recovery.state_prepared(t, i, c_i[i, j], r_i[i, j])
-    v_lim = recovery.catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
-    v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
-    v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
-    t_a, t_b = (recovery.prepared_time(c.arm, prep, recovery.hand_speed_m_s(c, v),
-                                       recovery.hand_speed_m_s(c, v)) for v in (v_a, v_b))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
-    t0, t1, lim = np.full(ok.shape, np.inf), np.zeros(ok.shape), np.full(ok.shape, -np.inf)
-    t0[i, j], t1[i, j], lim[i, j] = t_a - slope * v_a, slope, v_lim
-    return t0, t1, lim
 
 
 def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):

@@ -411,17 +411,6 @@ def _node_view(t: PushTerms) -> PushTerms:
     return view
 
 
-def pair_recovery(t: PushTerms, c_i, r_i, v_m_s=None):
-    """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
-    ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
-    rows = np.arange(t.q.shape[0])[:, None]
-    if t.c.recovery_rule != "dynamics":
-        return recovery.state_recovery(t, rows, c_i, r_i, None)
-    u = recovery.hand_speed_m_s(t.c, np.asarray(v_m_s, float))[:, None]
-    prep = recovery.pair_prepared(t, c_i, r_i)
-    return np.maximum(t.c.recovery_min_s, recovery.prepared_time(t.c.arm, prep, u, u))
-
-
 class _Balance:
     """n W(c, r; v) - F_res(v) x (distance of one cycle) of candidate pairs (P, Q), -inf where
     not a pair, at any speed. The pairs' speed-independent parts are computed once: only the
@@ -429,15 +418,20 @@ class _Balance:
     pairs span only (the terms' segment from the first catch to the last release of each row).
     """
 
-    def __init__(self, t: PushTerms, c_i, r_i, ok, quadrature):
+    def __init__(self, t: PushTerms, c_i, r_i, ok, quadrature, line=False):
         keep = ok.any(0)
         if not keep.any():
             keep[:1] = True
         self.c_i, self.r_i, self.ok = c_i[:, keep], r_i[:, keep], ok[:, keep]
-        if t.c.recovery_rule == "dynamics":     # speed-dependent: the speed-free part per pair
-            self.t_rec, self.prep = None, recovery.pair_prepared(t, self.c_i, self.r_i)
+        self.prep = self.line = None
+        if t.c.recovery_rule == "dynamics":     # speed-dependent (``line``: a line in the speed)
+            self.t_rec = None
+            if line:
+                self.line = recovery.speed_line(t, self.c_i, self.r_i, self.ok)
+            else:
+                self.prep = recovery.pair_prepared(t, self.c_i, self.r_i)
         else:
-            self.t_rec = pair_recovery(t, self.c_i, self.r_i)
+            self.t_rec = recovery.pair_recovery(t, self.c_i, self.r_i)
         self.dist0 = t.c.wheel_radius_m * (self.r_i - self.c_i) * H_RAD
         first = self.c_i.min(1)              # there is at least one column
         span = self.r_i.max(1) - first
@@ -457,8 +451,10 @@ class _Balance:
                             rc=(self.rc[0][idx], self.rc[1][idx]),
                             **{k: self.__dict__[k][idx] for k in _Balance._ROWS
                                if self.__dict__.get(k) is not None})
-        if self.t_rec is None:
+        if self.prep is not None:
             new.prep = self.prep.take(idx)
+        if self.line is not None:
+            new.line = tuple(a[idx] for a in self.line)
         return new
 
     _ROWS = ("c_i", "r_i", "ok", "t_rec", "dist0")
@@ -467,6 +463,10 @@ class _Balance:
         """Recovery time of every pair at chair speed v (P,) [s]."""
         if self.t_rec is not None:
             return self.t_rec
+        if self.line is not None:
+            t0, t1, v_lim = self.line
+            vv = v[:, None]
+            return np.where(vv <= v_lim, np.maximum(self.c.recovery_min_s, t0 + t1 * vv), np.inf)
         u = recovery.hand_speed_m_s(self.c, v)[:, None]
         return np.maximum(self.c.recovery_min_s, recovery.prepared_time(self.c.arm, self.prep, u, u))
 
@@ -491,13 +491,13 @@ class _Balance:
         return w
 
 
-def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_iter=80,
+def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_iter=80, line=False,
                   near=None):
     """Highest v with max_pairs balance >= 0 (Illinois on the decreasing envelope), and the pair.
 
     ``near`` (P,): a speed close to the answer, to start from a bracket of +-0.3 m/s around it.
     """
-    balance = _Balance(t, c_i, r_i, ok, quadrature)
+    balance = _Balance(t, c_i, r_i, ok, quadrature, line)
     c_i, r_i = balance.c_i, balance.r_i
     p = c_i.shape[0]
 
@@ -592,6 +592,6 @@ def choose_contact(t: PushTerms, *, catch_i=None, release_i=None, quadrature="si
     # window in the same batch clips the grid there): a position's answer is the same in any map
     g = np.arange(0, int(n.max(initial=1)), COARSE_STEP)
     ok &= (c_i == np.repeat(g, g.size)) & (r_i == np.tile(g, g.size))
-    v, c0, r0, _ = _steady_speed(t, c_i, r_i, ok, "trapezoid", tol_m_s=1e-2)
+    v, c0, r0, _ = _steady_speed(t, c_i, r_i, ok, "trapezoid", tol_m_s=1e-2, line=True)
     c_i, r_i, ok = pairs(n, 1, around=(c0, r0))
     return _steady_speed(t, c_i, r_i, ok, quadrature, near=v)
