@@ -64,21 +64,15 @@ def _tree_rss_bytes(pid: int) -> int:
             except psutil.NoSuchProcess:
                 pass
         return total
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
     total, todo, page = 0, [pid], os.sysconf("SC_PAGE_SIZE")
-    while todo:
+    while todo:   # the tree through each thread's list of children (Linux 3.5 and later)
         p = todo.pop()
         try:
             total += int(Path(f"/proc/{p}/statm").read_text().split()[1]) * page
+            for task in Path(f"/proc/{p}/task").iterdir():
+                todo += [int(c) for c in (task / "children").read_text().split()]
         except (OSError, IndexError, ValueError):
             pass
-        todo += children.get(p, [])
     return total
 
 
