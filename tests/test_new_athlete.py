@@ -128,7 +128,7 @@ def test_sweep_grid_over_the_seat_names_the_users_file(tmp_path):
 # rcmodel athlete new / check (item 2)
 # ---------------------------------------------------------------------------------------------
 
-NEW = ("athlete", "new", "--height-m", "1.68", "--mass-kg", "55", "--sex", "f", "--class", "T54",
+NEW = ("athlete", "new", "--height-m", "1.68", "--mass-kg", "55", "--sex", "F", "--class", "t54",
        "--name", "Coach's athlete")
 #: de Leva (1996) Table 1, female sample (stature 1735 mm): arm 275.1 mm, forearm 264.3 mm, hand
 #: 78.0 mm (the model's forearm runs to the grip: forearm + half the hand), trunk 529.3 mm.

@@ -69,10 +69,10 @@ def add_parser(sub, formatter=argparse.HelpFormatter) -> None:
                    help="stature [m], e.g. 1.68 (1 to 2.5)")
     n.add_argument("--mass-kg", required=True, metavar="M",
                    help="body mass [kg], e.g. 55 (20 to 200)")
-    n.add_argument("--sex", required=True, choices=("f", "m", "female", "male"),
+    n.add_argument("--sex", required=True, choices=("f", "m", "female", "male"), type=str.lower,
                    help="the proportions the estimates use (de Leva 1996: female or male)")
     n.add_argument("--class", dest="classification", required=True, metavar="CLASS",
-                   choices=tuple(origins.CLASSES),
+                   choices=tuple(origins.CLASSES), type=str.upper,
                    help=f"racing class ({', '.join(origins.CLASSES)}), recorded in the file; the "
                         "model does not change with it")
     n.add_argument("--name", default="New athlete", help="the athlete's name in the file")
