@@ -21,6 +21,7 @@ def test_units_in_headers_words_for_booleans_precision_by_unit():
     assert "80" in cells[0] and "-100" in cells[1]          # mm as integers, never 80.000
     assert "8.88" in cells[0] and "yes" in cells[0] and "no" in cells[1]
     assert "–" in cells[1]                                  # a missing value
+    assert "nan" not in repr(tables.show(pd.DataFrame({"v [m/s]": ["nan", "8.61"]})))
     assert "0.123" in cells[0] and "1.23e+04" in cells[1]   # three significant digits
     assert "True" not in repr(t) and "False" not in repr(t)
     assert 'class="rcmodel-table"' in html

@@ -61,8 +61,9 @@ def header(name) -> tuple[str, int | None]:
 
 def cell(value, decimals: int | None = None, sig: int = PLAIN_DIGITS) -> tuple[str, bool]:
     """``(text, is a number)`` of one value (see the module docstring for the rules)."""
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return MISSING, False
+    if value is None or (isinstance(value, float) and math.isnan(value)) or (
+            isinstance(value, str) and value.strip().lower() in ("nan", "none", "<na>")):
+        return MISSING, False  # also a study's own "nan" text: a missing value, shown as one
     if isinstance(value, bool) or str(value) in ("True", "False"):
         return ("yes" if value in (True, "True") else "no"), False
     if hasattr(value, "item") and not isinstance(value, str):
