@@ -44,7 +44,7 @@ _STYLE = ("<style>.rcmodel-table{max-width:100%;margin:0.5em 0 1em}.rcmodel-scro
           "border-bottom:2px solid #999}.rcmodel-table td.num{text-align:right;"
           "font-variant-numeric:tabular-nums;white-space:nowrap}"
           ".rcmodel-table caption{caption-side:top;text-align:left;font-style:italic}"
-          ".rcmodel-table td.name{min-width:11em}</style>")
+          ".rcmodel-table td.name{min-width:10em}</style>")
 
 
 def header(name) -> tuple[str, int | None]:
