@@ -96,7 +96,7 @@ def test_the_switch_is_off_by_default():
 
 
 def test_speed_rises_beyond_the_box_edge(paper_study):
-    """A1's finding, as a relation: the cycle model's optimum is on the edge and the speed is
+    """A1's finding, as a relation: the push–recovery model's optimum is on the edge and the speed is
     higher 50 mm beyond it (the box, not the model, stops the search)."""
     free = paper_study.free[0]
     assert free["push_at_edge"]

@@ -379,7 +379,7 @@ class App:
             show = spec.mode in ("both", mode)
             self.sliders[spec.key].layout.display = None if show else "none"
         self.torso_rule.layout.display = None if mode == "sprint" else "none"
-        # the model toggle is for long distance (the cycle model's sprint: rcmodel sprint --model)
+        # the model toggle is for long distance (the push–recovery model's sprint: rcmodel sprint --model)
         self.model.layout.display = None if mode == "long" else "none"
         # long distance: the fixed trunk's angle. Sprint: an input only with the ``fixed`` rule;
         # the other rules pick the best angle inside limits.torso_deg (rcmodel.model.paper.sprint)

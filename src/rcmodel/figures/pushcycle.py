@@ -111,7 +111,7 @@ def seat_maps(paper_map, push_map, *, paper_best_mm=None, push_best_mm=None,
     """The two models' cruising-speed maps over the shoulder, side by side, one colour scale.
 
     Each map is an object with ``x_mm``, ``y_mm`` and ``v_max_m_s`` or ``v_mean_m_s`` (ny, nx)
-    (the paper model's :class:`rcmodel.model.paper.longdist.SpeedMap`; the cycle model's
+    (the paper model's :class:`rcmodel.model.paper.longdist.SpeedMap`; the push–recovery model's
     :class:`rcmodel.model.push.seat.CruiseMap`).
     """
     fig = make_subplots(rows=1, cols=2, horizontal_spacing=0.1,

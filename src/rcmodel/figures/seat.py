@@ -21,7 +21,7 @@ def _colour(i):
 
 def seat_optima(free, wheel_top, scans, *, title=None) -> go.Figure:
     """The best shoulders in the shoulder plane: the search box, the top of the wheel, the paper
-    model's and the cycle model's optimum (without and with the wheel-top constraint) per athlete,
+    model's and the push–recovery model's optimum (without and with the wheel-top constraint) per athlete,
     and the beyond-the-edge scan line (dotted, outside the box).
 
     ``free`` / ``wheel_top``: rows of :func:`rcmodel.studies.seat.answer`; ``scans``: the
@@ -78,7 +78,7 @@ def seat_optima(free, wheel_top, scans, *, title=None) -> go.Figure:
 
 
 def edge_scan(scans, *, title=None) -> go.Figure:
-    """The cycle model's mean speed against the distance beyond the box edge, per athlete.
+    """The push–recovery model's mean speed against the distance beyond the box edge, per athlete.
 
     ``scans``: concatenated :func:`rcmodel.studies.seat.edge_scan` tables (``athlete`` column);
     offset 0 is the optimum found inside the box, on its edge.

@@ -56,17 +56,17 @@ DESCRIPTIONS: dict[tuple[str, str], str] = {
     ("shoulder_x", "backward"): "the paper's shoulder X counts backwards from the axle",
     ("alpha_label", "ours"): "contact angles in our alpha (decreasing along the push)",
     ("alpha_label", "along_push"): "contact angles counted from the top along the push",
-    ("hand_contact", "grip"): "cycle model: the hand presses, F_t <= grip coefficient x F_n",
-    ("hand_contact", "press"): "cycle model: the hand presses (F_n >= 0), friction unlimited",
-    ("hand_contact", "free"): "cycle model: no contact condition (the paper's step energy)",
-    ("contact_rule", "optimal"): "cycle model: catch and release for the highest mean speed",
-    ("contact_rule", "window"): "cycle model: push the reach window until it stops paying",
+    ("hand_contact", "grip"): "push–recovery model: the hand presses, F_t <= grip coefficient x F_n",
+    ("hand_contact", "press"): "push–recovery model: the hand presses (F_n >= 0), friction unlimited",
+    ("hand_contact", "free"): "push–recovery model: no contact condition (the paper's step energy)",
+    ("contact_rule", "optimal"): "push–recovery model: catch and release for the highest mean speed",
+    ("contact_rule", "window"): "push–recovery model: push the reach window until it stops paying",
     ("recovery_rule", "dynamics"): "push model: the arm's minimum-time recovery (its inertia and "
                                    "maximal torques), hand matched to the rim at the catch",
-    ("recovery_rule", "joints"): "cycle model: recovery from the joint ranges at recovery speed",
-    ("recovery_rule", "revolution"): "cycle model: recovery over the rest of the revolution",
-    ("seat_constraint", "none"): "cycle model seat search: no constraint beyond the box",
-    ("seat_constraint", "wheel_top"): "cycle model seat search: shoulder no lower than the "
+    ("recovery_rule", "joints"): "push–recovery model: recovery from the joint ranges at recovery speed",
+    ("recovery_rule", "revolution"): "push–recovery model: recovery over the rest of the revolution",
+    ("seat_constraint", "none"): "push–recovery model seat search: no constraint beyond the box",
+    ("seat_constraint", "wheel_top"): "push–recovery model seat search: shoulder no lower than the "
                                       "wheel top (assumption)",
     ("drag_posture", "frontal_area"): "posture seat search: drag area + 30 % from trunk down to up "
                                       "(MacLeish et al. 1993), anchored at the file's value",

@@ -446,7 +446,7 @@ class Params:
     #: The paper's alpha labels: ``ours`` or counted from the top ``along_push``
     #: (alpha_paper = 360 - alpha); used when contact windows are compared with the paper.
     alpha_label: str = "ours"
-    # Push-recovery ("cycle") model, rcmodel.model.push.stroke; sources in its docstrings.
+    # Push-recovery model, rcmodel.model.push.stroke; sources in its docstrings.
     #: Arms pushing the rims at the same time (both, in racing).
     push_arms: int = _spec(2, 1, 2, kind=int)
     #: Hand-rim contact: ``grip`` (press, F_t <= mu F_n), ``press`` (F_n >= 0) or ``free``.
@@ -470,7 +470,7 @@ class Params:
     #: Recovery duration from the arm's ``dynamics`` (rcmodel.model.push.recovery), the
     #: ``joints`` ranges at the measured recovery speeds, or the rest of the ``revolution``.
     recovery_rule: str = "dynamics"
-    #: Seat search constraint of the cycle model: ``none``, or ``wheel_top`` (shoulder no lower
+    #: Seat search constraint of the push–recovery model: ``none``, or ``wheel_top`` (shoulder no lower
     #: than the top of the rear wheel; ASSUMPTION, see rcmodel.model.push.seat.allowed).
     seat_constraint: str = "none"
     #: Drag area against the trunk angle in the posture seat search (rcmodel.model.body.resistance.

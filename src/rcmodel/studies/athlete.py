@@ -82,7 +82,7 @@ def athlete_result(setup: Setup, params: Params, *, quick: bool = False,
         result.update(paper_result(setup, params, quick=quick))
     if model in ("push", "both"):
         result["push"] = push_result(setup, params, quick=quick, paper=result.get("long"))
-    result["rcmodel_version"] = __version__  # last, as before the cycle model (same bytes)
+    result["rcmodel_version"] = __version__  # last, as before the push–recovery model (same bytes)
     return canonical(result)
 
 

@@ -1,4 +1,4 @@
-"""The seat question (issue 13, item 8): is the cycle model's best shoulder inside the search box?
+"""The seat question (issue 13, item 8): is the push–recovery model's best shoulder inside the search box?
 
 For each athlete file, the paper model's and the push-recovery model's best shoulder in the same
 box (:data:`rcmodel.model.paper.longdist.SEARCH_BOX_MM`, never moved), whether it lies on the box's edge,
@@ -7,7 +7,7 @@ L_torso (cos beta, sin beta)), whether the shoulder sits below the top of the wh
 model's contact arc and recovery time at the optimum.
 
 The book page "Where should this athlete sit?" (``book/seat.ipynb``) is built from :func:`study`:
-both searches with and without the wheel-top switch (:func:`answer`), the cycle model's speed on
+both searches with and without the wheel-top switch (:func:`answer`), the push–recovery model's speed on
 a short line beyond the box edge (:func:`edge_scan`, a study outside the box: the box itself is
 never moved), the minimum recovery time's effect (:func:`recovery_sensitivity`) against the
 measured push frequencies, and the numbers the page quotes (:func:`texts`).
@@ -53,7 +53,7 @@ def evidence(setup, shoulder_mm) -> dict:
 
 
 def beyond_edge(setup, params, shoulder_mm, step_mm=50.0, box_mm=SEARCH_BOX_MM) -> dict:
-    """Cycle-model mean speed at the optimum and ``step_mm`` beyond each box edge it touches.
+    """Push-model mean speed at the optimum and ``step_mm`` beyond each box edge it touches.
 
     Evidence only (the search box is never moved): a speed that keeps rising outside says that
     the box, not the model, stops the search.
@@ -80,7 +80,7 @@ def answer(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=True,
            seat_constraint="none") -> list[dict]:
     """One row per athlete: both models' best shoulder, edge flags and evidence (JSON-ready).
 
-    ``seat_constraint`` is the cycle model's switch (:func:`rcmodel.model.push.seat.allowed`).
+    ``seat_constraint`` is the push–recovery model's switch (:func:`rcmodel.model.push.seat.allowed`).
     """
     rows = []
     for path in paths or athlete_files():
@@ -120,7 +120,7 @@ def outward_mm(point_mm, box_mm=SEARCH_BOX_MM, tol_mm=1e-6):
 
 def edge_scan(setup, params, shoulder_mm, *, offsets_mm=(0.0, 25.0, 50.0, 75.0, 100.0),
               box_mm=SEARCH_BOX_MM) -> pd.DataFrame:
-    """The cycle model's mean speed on a line from a box-edge optimum outwards.
+    """The push–recovery model's mean speed on a line from a box-edge optimum outwards.
 
     Each point moves ``offset_mm`` beyond every edge the optimum touches (a corner: diagonally,
     both coordinates by ``offset_mm``). Evidence only, with the seat constraint off: the search
@@ -162,7 +162,7 @@ def recovery_sensitivity(setup, params, shoulder_mm=paper.LONG_FINE_SHOULDER_MM,
 
     Columns: ``recovery_min_s, push_frequency_hz, relative_push_time, contact_arc_deg,
     v_mean_m_s, recovery_time_s`` at the shoulder, and ``best_shoulder_mm`` / ``best_at_edge``
-    (the cycle model's best shoulder on a coarse ``optimum_steps_mm`` search without refinement,
+    (the push–recovery model's best shoulder on a coarse ``optimum_steps_mm`` search without refinement,
     seat constraint off). ``values_s`` default: :func:`recovery_values_s`.
     """
     values_s = recovery_values_s(params, df) if values_s is None else values_s
@@ -219,7 +219,7 @@ def _mm(p):
 
 def table(s: SeatStudy) -> pd.DataFrame:
     """Per athlete: both models' best shoulder [mm], speed [m/s] and at-edge flag, and the
-    cycle model's with the wheel-top constraint (display strings)."""
+    push–recovery model's with the wheel-top constraint (display strings)."""
     rows = []
     for f, w in zip(s.free, s.wheel_top, strict=True):
         rows.append({
@@ -227,7 +227,7 @@ def table(s: SeatStudy) -> pd.DataFrame:
             "paper model: shoulder [mm]": _mm(f["paper_shoulder_mm"]),
             "v_max [m/s]": f"{f['paper_v_max_m_s']:.2f}",
             "on box edge": "yes" if f["paper_at_box_edge"] else "no",
-            "cycle model: shoulder [mm]": _mm(f["push_shoulder_mm"]),
+            "push–recovery model: shoulder [mm]": _mm(f["push_shoulder_mm"]),
             "v_mean [m/s]": f"{f['push_v_mean_m_s']:.2f}",
             "on box edge ": "yes" if f["push_at_edge"] else "no",
             "cycle + wheel_top: shoulder [mm]": _mm(w["push_shoulder_mm"]),
@@ -238,7 +238,7 @@ def table(s: SeatStudy) -> pd.DataFrame:
 
 
 def evidence_table(s: SeatStudy) -> pd.DataFrame:
-    """Per athlete at the cycle model's free optimum: heights and pelvis against the wheel [mm],
+    """Per athlete at the push–recovery model's free optimum: heights and pelvis against the wheel [mm],
     speed at the edge and 50 mm beyond it [m/s] (display strings)."""
     rows = []
     for f in s.free:

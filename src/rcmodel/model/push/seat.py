@@ -85,7 +85,7 @@ def allowed(setup, params, shoulder_y_m):
 
 @dataclass(frozen=True)
 class CruiseMap:
-    """Cycle-model results over a regular shoulder grid (x along columns, y along rows)."""
+    """Push-model results over a regular shoulder grid (x along columns, y along rows)."""
 
     x_mm: np.ndarray
     y_mm: np.ndarray

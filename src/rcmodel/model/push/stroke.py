@@ -1,4 +1,4 @@
-"""Push-recovery ("cycle") model: the chair's speed within a cycle of one push and one recovery.
+"""Push-recovery model: the chair's speed within a cycle of one push and one recovery.
 
 A second model family beside the paper's (:mod:`rcmodel.model.paper.longdist`, which stays the
 reproduction). The paper lets the hand push over the whole reach window once per wheel revolution at
