@@ -1,7 +1,8 @@
 # Build, test and publish the book. The build job runs `make test`, the command CI's .ci/run runs:
-# linters (ruff, actionlint), unit and slow tests, the athlete sweep once, the book built once
-# (every notebook executed once through jupyter-cache), the executed notebooks' output checks and
-# the browser tests of _build/html. That tested _build/html is the Pages artifact; the deploy job
+# linters (ruff, actionlint), unit and slow tests, the notebooks' headline numbers under nbval
+# (make nbval), the athlete sweep once, the book built once (every notebook executed once through
+# jupyter-cache), the executed notebooks checked against their sources and the browser tests of
+# _build/html. That tested _build/html is the Pages artifact; the deploy job
 # publishes exactly that artifact and is the only job with Pages permissions.
 name: book
 
