@@ -28,8 +28,8 @@ ROWS = (
     ("recovery time", "recovery_time_s", "recovery_time_s", "s"),
     ("relative push time", "relative_push_time", "relative_push_time", "-"),
     ("contact arc", "contact_arc_deg", "contact_arc_deg", "deg"),
-    ("catch, from the top along the hand's travel", "catch_deg", "catch_deg", "deg"),
-    ("release, from the top along the hand's travel", "release_deg", "release_deg", "deg"),
+    ("catch, from the top along the hand's travel", "catch_travel_deg", "catch_deg", "deg"),
+    ("release, from the top along the hand's travel", "release_travel_deg", "release_deg", "deg"),
     ("hand speed at the catch, chair frame", "hand_speed_catch_m_s", None, "m/s"),
     ("peak shoulder speed, push", "peak_shoulder_speed_push_deg_s",
      "peak_shoulder_speed_push_deg_s", "deg/s"),
@@ -45,17 +45,25 @@ ROWS = (
 HAND_SPEED_CONTACT_M_S = (7.2, 9.3)
 
 
+#: The rhythm keys a cruising stroke and a sprint push both give (the same names).
+STROKE_KEYS = ("push_frequency_hz", "push_time_s", "recovery_time_s", "relative_push_time",
+               "contact_arc_deg", "hand_speed_catch_m_s")
+
+
+def _stroke_row(r) -> dict:
+    """The rhythm keys of one stroke (a cruise's ``at()`` or a sprint push), catch and release
+    along the hand's travel as measured (``*_travel_deg``, the one converter)."""
+    return {**{k: r[k] for k in STROKE_KEYS},
+            "catch_travel_deg": float(travel_angle_deg(r["catch_deg"])),
+            "release_travel_deg": float(travel_angle_deg(r["release_deg"]))}
+
+
 def _cruising(setup, params):
     from rcmodel.model.push import cruise
 
     x, y = setup.seat.shoulder_mm
     r = cruise.cruise(setup, params, x / 1000, y / 1000).at()
-    return {"push_frequency_hz": r["push_frequency_hz"], "push_time_s": r["push_time_s"],
-            "recovery_time_s": r["recovery_time_s"], "relative_push_time": r["relative_push_time"],
-            "contact_arc_deg": r["contact_arc_deg"],
-            "catch_deg": float(travel_angle_deg(r["catch_deg"])),
-            "release_deg": float(travel_angle_deg(r["release_deg"])),
-            "hand_speed_catch_m_s": r["hand_speed_catch_m_s"],
+    return {**_stroke_row(r),
             "peak_shoulder_speed_push_deg_s": r["peak_joint_speed_deg_s"]["shoulder"],
             "peak_elbow_speed_push_deg_s": r["peak_joint_speed_deg_s"]["elbow"],
             "recovery_shoulder_speed_deg_s": r["recovery_joint_speed_deg_s"]["shoulder"],
@@ -71,13 +79,8 @@ def _sprint(setup, params):
     if not res.ok:
         return {}
     p = res.pushes.iloc[-2] if len(res.pushes) > 1 else res.pushes.iloc[-1]
-    return {"push_frequency_hz": p["push_frequency_hz"], "push_time_s": p["push_time_s"],
-            "recovery_time_s": p["recovery_time_s"], "relative_push_time": p["relative_push_time"],
-            "contact_arc_deg": p["contact_arc_deg"],
-            "catch_deg": float(travel_angle_deg(p["catch_deg"])),
-            "release_deg": float(travel_angle_deg(p["release_deg"])),
-            "hand_speed_catch_m_s": p["hand_speed_catch_m_s"],
-            "t_100m_s": res.summary["t_100m_s"], "v_max_m_s": res.summary["v_max_m_s"]}
+    return {**_stroke_row(p), "t_100m_s": res.summary["t_100m_s"],
+            "v_max_m_s": res.summary["v_max_m_s"]}
 
 
 def display(df: pd.DataFrame | None = None) -> pd.DataFrame:
