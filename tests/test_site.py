@@ -15,7 +15,7 @@ page the test asserts:
 * every Plotly subplot has a plotting area at least ``MIN_PLOT_PX`` wide and tall (read from
   plotly.js's own layout, ``_fullLayout``: labels that take the whole width leave a 2 px plot),
   no figure draws the text "new text" (an annotation without text), and no figure title or axis
-  title overlaps another title or runs out of its figure;
+  title overlaps another title, runs out of its figure or sits under the modebar;
 * no table is wider than the article column (split it; only a deliberate scroll box of
   ``rcmodel.figures.tables.show(scroll=True)`` may hold a wider one);
 * the prose passes :func:`check_site.text_problems` (no raw MyST role, no template leftover).
@@ -91,7 +91,19 @@ _FIGURE_LAYOUT_JS = """(minPx) => [...document.querySelectorAll('.plotly-graph-d
     const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
     if (w > 2 && h > 2) overlaps.push(`${titles[i].text} / ${titles[j].text}`);
   }
-  return {title: String(title).slice(0, 60), small, placeholders, overlaps, outside};
+  // the modebar (drawn on hover, laid out always) must not cover the figure's title
+  const bar = gd.querySelector('.modebar');
+  const under = [];
+  if (bar) {
+    const m = bar.getBoundingClientRect();
+    for (const t of gd.querySelectorAll('.g-gtitle text')) {
+      const r = t.getBoundingClientRect();
+      if (Math.min(r.right, m.right) - Math.max(r.left, m.left) > 2
+          && Math.min(r.bottom, m.bottom) - Math.max(r.top, m.top) > 2)
+        under.push(t.textContent.trim().slice(0, 40));
+    }
+  }
+  return {title: String(title).slice(0, 60), small, placeholders, overlaps, outside, under};
 })"""
 
 #: Tables wider than the article column. The theme puts every table in a box that scrolls, so a
@@ -232,6 +244,7 @@ def test_page_loads_offline_and_draws(page_path, request):
             problems.append(f"figure {f['title']!r}: {f['placeholders']} 'new text' placeholder(s)")
         problems += [f"figure {f['title']!r}: titles overlap: {o}" for o in f["overlaps"]]
         problems += [f"figure {f['title']!r}: title outside the figure: {o!r}" for o in f["outside"]]
+        problems += [f"figure {f['title']!r}: title under the modebar: {o!r}" for o in f["under"]]
     problems += [f"table wider than the content column (split it): {t}" for t in wide_tables]
     problems += _check_site().text_problems(page_path, html)
     assert not problems, f"{page_path} (screenshot {shot.relative_to(ROOT)}):\n" + "\n".join(
