@@ -9,6 +9,7 @@ the Debian package would).
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -77,7 +78,8 @@ def test_make_test_runs_it_first(tmp_path):
     assert dry.stdout.splitlines()[0] == "bash .ci/ensure-browser"
     r = _run(env, ["make", "--no-print-directory", "browser"])
     assert r.returncode == 2
-    ours = [line for line in r.stderr.splitlines() if not line.startswith("make:")]
+    # make's own error line ("make: ***", or "make[1]: ***" when run inside make test)
+    ours = [line for line in r.stderr.splitlines() if not re.match(r"make(\[\d+\])?: ", line)]
     assert ours == [f"browser tests: {browser} not found; run: {INSTALL_LINE}"]
     assert not log.exists() and not browser.exists()
 
