@@ -80,8 +80,11 @@ class Cruise:
 
     Speeds [m/s], times [s], angles [deg] (catch and release as alpha of the hand, the model's
     convention: 0 = top, 90 = rear, 180 = bottom, 270 = front; the push runs to decreasing
-    alpha), joint speeds [deg/s] (``peak_*``: the largest in the push; ``recovery_*``: the peak of
-    the minimum-jerk recovery), work and energy [J] (all arms). ``reason``: '' | no_reach |
+    alpha), joint speeds [deg/s] (``peak_*``: the largest in the push; ``recovery_*``: an
+    ESTIMATE of the recovery's peak joint speeds, ``recovery_profile_factor`` (15/8, the minimum-jerk
+    profile, Flash & Hogan 1985) times the mean speed |q_catch - q_release| / ``recovery_time_s``;
+    not the joint speeds of the dynamics recovery, whose closed form gives a time, not a
+    trajectory), work and energy [J] (all arms). ``reason``: '' | no_reach |
     too_weak.
     """
 

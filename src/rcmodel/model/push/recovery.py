@@ -504,6 +504,8 @@ def pair_prepared(t, c_i, r_i, rows=None) -> Prepared:
 #: Chair speeds [m/s] at which the decisions' recovery times are evaluated, then drawn as a line
 #: in the speed by :func:`speed_line`.
 FIT_SPEEDS_M_S = (3.0, 7.0)
+#: Pairs per block of :func:`speed_line` (its temporaries stay in the CPU cache).
+LINE_CHUNK = 4096
 
 
 def speed_line(t, c_i, r_i, ok):
@@ -514,16 +516,18 @@ def speed_line(t, c_i, r_i, ok):
     own recovery is then computed in full). ``t``: push terms, pairs (P, Q), ``ok`` their mask."""
     c = t.c
     i, j = np.nonzero(ok)                                  # the real pairs only
-    prep = state_prepared(t, i, c_i[i, j], r_i[i, j])
-    v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
-    v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
-    v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
-    t_a, t_b = (prepared_time(c.arm, prep, hand_speed_m_s(c, v),
-                                       hand_speed_m_s(c, v)) for v in (v_a, v_b))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
     t0, t1, lim = np.full(ok.shape, np.inf), np.zeros(ok.shape), np.full(ok.shape, -np.inf)
-    t0[i, j], t1[i, j], lim[i, j] = t_a - slope * v_a, slope, v_lim
+    for a in range(0, i.size, LINE_CHUNK):      # in blocks that stay in the cache (same values)
+        ii, jj = i[a:a + LINE_CHUNK], j[a:a + LINE_CHUNK]
+        prep = state_prepared(t, ii, c_i[ii, jj], r_i[ii, jj])
+        v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
+        v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
+        v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
+        t_a, t_b = (prepared_time(c.arm, prep, hand_speed_m_s(c, v),
+                                  hand_speed_m_s(c, v)) for v in (v_a, v_b))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
+        t0[ii, jj], t1[ii, jj], lim[ii, jj] = t_a - slope * v_a, slope, v_lim
     return t0, t1, lim
 
 

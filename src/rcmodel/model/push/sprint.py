@@ -160,8 +160,11 @@ class _Decisions:
         rows = (pos[:, None] * B + beta).reshape(-1)
         vr = np.repeat(v, W)
         cum = stroke.cumulative_work(self.t.rows(rows), vr)
-        if full:
+        if full:                  # every pair in order: the rows themselves, no gather
             q = np.broadcast_to(np.arange(self.c_i.shape[1]), (rows.size, self.c_i.shape[1]))
+            ok = self.ok[rows]
+            s = self._score(rows, vr, cum, self.c_i[rows], self.r_i[rows], ok,
+                            self._pair_recovery(rows, None, vr, ok))
         else:
             G = self.G
             a, b = np.divmod(np.repeat(self.pair[pos], W), G)
@@ -169,10 +172,10 @@ class _Decisions:
             aa = np.clip(a[:, None, None] + d[None, :, None], 0, G - 1)
             bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
             q = (aa * G + bb).reshape(rows.size, -1)
-        take = np.take_along_axis
-        ok = take(self.ok[rows], q, 1)
-        s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        ok, self._pair_recovery(rows, q, vr, ok))
+            take = np.take_along_axis
+            ok = take(self.ok[rows], q, 1)
+            s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
+                            ok, self._pair_recovery(rows, q, vr, ok))
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -189,12 +192,14 @@ class _Decisions:
 
     def _pair_recovery(self, rows, q, v, ok):
         """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v`` (inf where not
-        a pair, ``ok`` False: those are never scored)."""
+        a pair, ``ok`` False: those are never scored); ``q`` None: every pair of the rows."""
+        def pick(a):
+            return a[rows] if q is None else np.take_along_axis(a[rows], q, 1)
         if self.trec is not None:
-            return np.take_along_axis(self.trec[rows], q, 1)
+            return pick(self.trec)
         if v.max(initial=0.0) <= 0:       # from rest the score does not depend on the recovery
-            return np.zeros(q.shape)
-        t0, t1, v_lim = (np.take_along_axis(a[rows], q, 1) for a in self.rec_fit)
+            return np.zeros(ok.shape)
+        t0, t1, v_lim = (pick(a) for a in self.rec_fit)
         vv = v[:, None]
         return np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
                         np.inf)
