@@ -16,9 +16,10 @@ timed in the same run:
 * ``rcmodel sprint --model push --optimise`` (issue 23: 45.7 s and 3.0 GB before) <= 10 s and
   <= 1 GB peak memory, timed as a child process (printed also as a multiple of one race).
 
-Last figures (issue 23, 2026-12-22, a shared 2-core machine, load ~2-3): cycle 17.5 ms, map 4.2 s,
-race 288 ms (target missed; 281 ms before the full-search and speed-line changes), optimise
-44.9 s (target missed; 49.6 s before), peak memory 571 MB (582 MB before).
+Last figures (issue 23, 2026-12-22, a shared 2-core machine at load 3-4.5): cycle 17 ms, map
+4.2-7.2 s, race 284 ms (target missed; 281 ms before the full-search and speed-line changes),
+optimise 45-48 s (target missed; 49.6 s before; the same search in one process, old code against
+new back to back: 48.1 -> 39.9 s), peak memory 302 MB (582 MB before).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
