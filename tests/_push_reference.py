@@ -1,7 +1,7 @@
 """Test-only reference of the push-recovery sprint: the same race, push by push, with scipy's
 solve_ivp and forces computed from scratch at every requested hand angle (no precomputed grid).
 
-Used by tests/test_pushsprint.py and benchmarks/bench_pushcycle.py; not part of the package.
+Used by tests/test_push_sprint.py and benchmarks/bench_push.py; not part of the package.
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from rcmodel.inputs.config import load
 from rcmodel.model.paper.longdist import SEARCH_BOX_MM
 from rcmodel.model.push import cruise
 from rcmodel.studies import seat
-from rcmodel.studies.cycle_validation import PROPULSION_CYCLE
+from rcmodel.studies.push_validation import PROPULSION_CYCLE
 
 COARSE = (50.0, 10.0)
 

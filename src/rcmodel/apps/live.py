@@ -267,7 +267,7 @@ def _message_figure(text: str):
 
 def figures_push(result):
     """(workspace, speed within one stroke) for a push-model result (no figure: ``None``s)."""
-    from rcmodel.figures.pushcycle import stroke_speed
+    from rcmodel.figures.push import stroke_speed
 
     x, y = result["shoulder_mm"]
     left = _figures.workspace(result["setup"], shoulder_mm=(x, y),

@@ -50,7 +50,7 @@ KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=CRITICAL"]
 #: What the kernel runs before each report: a clean namespace, then the report's imports.
 WARM_UP = ("get_ipython().run_line_magic('reset', '-f')\n"
            "import rcmodel.figures, rcmodel.figures.sprint, rcmodel.inputs.reference, "
-           "rcmodel.report.notebook, rcmodel.studies.athlete, rcmodel.figures.pushcycle, "
+           "rcmodel.report.notebook, rcmodel.studies.athlete, rcmodel.figures.push, "
            "plotly.offline")
 
 #: How long a report kernel may take to start and import the report's modules [s].

@@ -1,7 +1,7 @@
 """The book chapter "Beyond the paper: pushes and recoveries": the studies behind its figures.
 
 Each function returns what one figure or one table of the chapter needs, so that a notebook cell
-is one call here, one call into :mod:`rcmodel.figures.pushcycle` and a glue:
+is one call here, one call into :mod:`rcmodel.figures.push` and a glue:
 
 * :func:`one_stroke`: the push-recovery model's cruising cycle at the seat's shoulder (speed within
   the cycle) and the paper model's constant cruising speed there;
@@ -23,7 +23,7 @@ from rcmodel.model.push import cruise
 from rcmodel.model.push import seat as push_seat
 from rcmodel.model.push import sprint as push_sprint
 from rcmodel.model.search import grid_mm
-from rcmodel.studies import cycle_validation
+from rcmodel.studies import push_validation
 
 
 def _load(setup, params):
@@ -66,7 +66,7 @@ def sprint_pair(setup=None, params=None, pelvis_mm=None, distance_m=100.0) -> Sp
     x, y = (v / 1000 for v in (pelvis_mm or setup.seat.pelvis_mm))
     return SprintPair(cycle=push_sprint.simulate(setup, params, x, y, distance_m),
                       paper=sprint.simulate(setup, params, x, y, distance_m),
-                      races=race_data(), measured=cycle_validation.propulsion_cycle())
+                      races=race_data(), measured=push_validation.propulsion_cycle())
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@
 times, relative push time, arc, catch and release, the hand's speed at the catch, joint speeds)
 at cruising (the seat's shoulder) and through the 100 m (the seat's pelvis, the last complete
 push) beside the measured values of ``data/reference/propulsion_cycle.csv``
-(as :mod:`rcmodel.studies.cycle_validation` does). The recovery comes from the arm's dynamics
+(as :mod:`rcmodel.studies.push_validation` does). The recovery comes from the arm's dynamics
 (:mod:`rcmodel.model.push.recovery`); whatever it gives is shown, in or out of the measured band.
 
 :func:`approximation_error` solves the minimum-time recovery in full (collocation) and by the closed
@@ -166,7 +166,7 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=None,
 
 #: The measured error of the approximation (written by ``python -m rcmodel.studies.rhythm --write``).
 ERROR_TABLE = REFERENCE_DIR / "recovery_approximation.csv"
-#: The measured push-cycle numbers (:mod:`rcmodel.studies.cycle_validation` reads the same file).
+#: The measured push-cycle numbers (:mod:`rcmodel.studies.push_validation` reads the same file).
 PROPULSION_CYCLE = REFERENCE_DIR / "propulsion_cycle.csv"
 
 

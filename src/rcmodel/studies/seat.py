@@ -27,7 +27,7 @@ from rcmodel.model.paper import longdist
 from rcmodel.model.paper.longdist import SEARCH_BOX_MM
 from rcmodel.model.push import cruise
 from rcmodel.model.push import seat as push_seat
-from rcmodel.studies import cycle_validation
+from rcmodel.studies import push_validation
 
 
 def athlete_files() -> list[Path]:
@@ -145,14 +145,14 @@ def edge_scan(setup, params, shoulder_mm, *, offsets_mm=(0.0, 25.0, 50.0, 75.0, 
 
 def measured_band_hz(df: pd.DataFrame | None = None) -> tuple[float, float]:
     """Lowest and highest measured mean push frequency [Hz] (``data/reference/propulsion_cycle.csv``)."""
-    v = cycle_validation.measured("push_frequency_hz", df)["value"]
+    v = push_validation.measured("push_frequency_hz", df)["value"]
     return float(v.min()), float(v.max())
 
 
 def recovery_values_s(params, df: pd.DataFrame | None = None) -> tuple[float, ...]:
     """Minimum recovery times to try [s]: 0.10, 0.20, 0.30, the parameter set's value and the
     measured mean recovery time (CN in ``data/reference/propulsion_cycle.csv``)."""
-    rec = float(cycle_validation.measured("recovery_time_s", df)["value"].iloc[0])
+    rec = float(push_validation.measured("recovery_time_s", df)["value"].iloc[0])
     return tuple(sorted({0.10, 0.20, 0.30, float(params.recovery_min_s), rec}))
 
 
@@ -205,8 +205,8 @@ def study(paths=None, params=None, *, steps_mm=(20.0, 2.0), refine=False) -> Sea
         scan = edge_scan(setup, p, row["push_shoulder_mm"])
         scans.append(scan.assign(athlete=row["athlete"]))
     setup, p = load(paths[0], params)
-    df = cycle_validation.propulsion_cycle()
-    rec = float(cycle_validation.measured("recovery_time_s", df)["value"].iloc[0])
+    df = push_validation.propulsion_cycle()
+    rec = float(push_validation.measured("recovery_time_s", df)["value"].iloc[0])
     return SeatStudy(free=free, wheel_top=wt, scans=pd.concat(scans, ignore_index=True),
                      recovery=recovery_sensitivity(setup, p, df=df),
                      band_hz=measured_band_hz(df), default_recovery_s=float(p.recovery_min_s),

@@ -16,7 +16,7 @@ import _push_reference
 from rcmodel.apps import cli
 from rcmodel.errors import InputError
 from rcmodel.model.push import sprint as push_sprint
-from rcmodel.studies import cycle_validation
+from rcmodel.studies import push_validation
 
 
 @pytest.fixture(scope="module")
@@ -148,14 +148,14 @@ def test_paper_json_keys_unchanged(capsys):
 
 
 def test_reference_data_rows_have_sources_and_codes():
-    df = cycle_validation.propulsion_cycle()
+    df = push_validation.propulsion_cycle()
     keys = set(df["source_key"])
-    text = (cycle_validation.PROPULSION_CYCLE.parents[1] / "sources" /
+    text = (push_validation.PROPULSION_CYCLE.parents[1] / "sources" /
             "propulsion-cycle.md").read_text(encoding="utf-8")
     listed = text.split("## Source keys", 1)[1]
     for k in keys - {"missing", "press"}:
         assert f"{k}:" in listed, k
-    assert set(df["certainty"]) <= set(cycle_validation.CERTAINTY)
+    assert set(df["certainty"]) <= set(push_validation.CERTAINTY)
     has = df["value"].notna() | df["low"].notna()
     assert (df.loc[~has, "certainty"] == "missing").all()
     # spot checks against the research notes (sec. 1, 2 and 4)
@@ -167,21 +167,21 @@ def test_reference_data_rows_have_sources_and_codes():
 
 def test_travel_angle_convention():
     # alpha 0 = top dead centre, hand moving towards decreasing alpha: 10 deg past the top is 350
-    assert cycle_validation.travel_angle_deg(350.0) == pytest.approx(10.0)
-    assert cycle_validation.travel_angle_deg(0.0) == 0.0
-    assert math.isclose(cycle_validation.travel_angle_deg(180.0), 180.0)
+    assert push_validation.travel_angle_deg(350.0) == pytest.approx(10.0)
+    assert push_validation.travel_angle_deg(0.0) == 0.0
+    assert math.isclose(push_validation.travel_angle_deg(180.0), 180.0)
 
 
-def test_cycle_table_flags_values_inside_and_outside_the_spread():
-    df = cycle_validation.propulsion_cycle()
+def test_push_table_flags_values_inside_and_outside_the_spread():
+    df = push_validation.propulsion_cycle()
     cn = df[(df["quantity"] == "contact_arc_deg") & (df["source_key"] == "CN")].iloc[0]
     inside = {"contact_arc_deg": cn["value"] + 0.5 * cn["sd"]}
     outside = {"contact_arc_deg": cn["value"] + 1.5 * cn["sd"]}
-    t = cycle_validation.push_table(inside, outside, df)
+    t = push_validation.push_table(inside, outside, df)
     row = t[(t["quantity"] == "contact arc") & (t["source"] == "CN")].iloc[0]
     assert row["paper_within"] is True and row["push_within"] is False
     # a single reported value counts within 15 %: Co90's 0.30 for distance strokes
-    t = cycle_validation.push_table({"relative_push_time": 0.33}, {"relative_push_time": 0.36},
+    t = push_validation.push_table({"relative_push_time": 0.33}, {"relative_push_time": 0.36},
                                      df)
     row = t[t["condition"] == "5 racers, distance strokes, roller"].iloc[0]
     assert row["paper_within"] is True and row["push_within"] is False

@@ -11,7 +11,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from rcmodel.figures.sprint import speed_curve
-from rcmodel.studies import cycle_validation
+from rcmodel.studies import push_validation
 
 PHASE_COLOURS = {"push": "#d62728", "recovery": "#1f77b4"}
 MODEL_COLOURS = {"paper": "#7f7f7f", "push": "#000000"}
@@ -62,9 +62,9 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
 
     ``pushes`` has ``v_mean_m_s``, ``catch_deg``, ``release_deg``, ``push_frequency_hz`` (one row
     per push, e.g. the sprint's); ``measured`` is the measured table
-    (:func:`rcmodel.studies.cycle_validation.propulsion_cycle`). The measurements do not give their
+    (:func:`rcmodel.studies.push_validation.propulsion_cycle`). The measurements do not give their
     speed, so each is a horizontal band (mean +- SD, its range, or a single value +-15 %,
-    :func:`rcmodel.studies.cycle_validation.spread_bounds`) across the plot.
+    :func:`rcmodel.studies.push_validation.spread_bounds`) across the plot.
     """
     panels = (("catch_deg", "catch α [deg]"), ("release_deg", "release α [deg]"),
               ("push_frequency_hz", "push frequency [Hz]"))
@@ -79,7 +79,7 @@ def timing_vs_speed(pushes, measured, *, title=None) -> go.Figure:
                                  name="push–recovery model, each push", showlegend=i == 1,
                                  legendgroup="model"), row=1, col=i)
         for _, r in measured[measured["quantity"] == q].iterrows():
-            lo, hi = cycle_validation.spread_bounds(r)
+            lo, hi = push_validation.spread_bounds(r)
             if not np.isfinite(lo):
                 continue
             label = f"{r['source_key']} ({r['certainty']}): {r['condition']}"
@@ -178,7 +178,7 @@ def _short(text, n: int) -> str:
 def validation_ratios(table, *, title=None) -> go.Figure:
     """Model / measured for each measured value with a number, both models, log axis.
 
-    ``table`` is :func:`rcmodel.studies.cycle_validation.push_table`. The green bar is the
+    ``table`` is :func:`rcmodel.studies.push_validation.push_table`. The green bar is the
     measured spread (mean +- SD or range) on the same scale; 1 is perfect agreement.
     """
     t = table[np.isfinite(table["measured_value"]) | np.isfinite(table["measured_low"])].copy()
