@@ -185,3 +185,16 @@ def test_push_table_flags_values_inside_and_outside_the_spread():
                                      df)
     row = t[t["condition"] == "5 racers, distance strokes, roller"].iloc[0]
     assert row["paper_within"] is True and row["push_within"] is False
+
+
+@pytest.mark.slow
+def test_a_race_does_not_depend_on_its_batch(paper):
+    """Guards the defect found in issue 23: the coarse pair grid ran to the batch's longest window
+    and clipped onto each row's last node, so a row's candidates depended on its batch partners
+    ((200, 0) mm raced 19.98 s alone and 40.11 s beside seven other pelvis positions)."""
+    setup, params = paper
+    xs = np.array([0.2, 0.45, 0.1, 0.3, 0.5, 0.0, 0.25, 0.4])
+    ys = np.array([0.0, 0.1, 0.05, 0.3, 0.1, 0.2, 0.45, 0.05])
+    many = push_sprint.race_time(setup, params, xs, ys)
+    alone = [push_sprint.race_time(setup, params, xs[i:i + 1], ys[i:i + 1])[0] for i in range(8)]
+    np.testing.assert_array_equal(many, alone)

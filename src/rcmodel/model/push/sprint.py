@@ -201,8 +201,11 @@ class _Decisions:
             return np.zeros(ok.shape)
         t0, t1, v_lim = (pick(a) for a in self.rec_fit)
         vv = v[:, None]
-        return np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
-                        np.inf)
+        rec = np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
+                       np.inf)
+        # a row at rest scores without its recovery whoever shares its batch (row by row: the
+        # same answer alone or in a batch)
+        return np.where(vv > 0, rec, 0.0)
 
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""

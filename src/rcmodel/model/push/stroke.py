@@ -245,10 +245,6 @@ def drive(t: PushTerms, v_m_s):
 
 
 # ------------------------------------------------------------------------------------------
-# recovery: the chair coasts (closed form, :mod:`rcmodel.model.push.coasting`)
-# ------------------------------------------------------------------------------------------
-
-# ------------------------------------------------------------------------------------------
 # push: Lobatto IIIA collocation, fixed-point iteration over the whole push
 # ------------------------------------------------------------------------------------------
 
@@ -354,12 +350,16 @@ def push(t: PushTerms, pos, catch_i, n_steps, v_catch_m_s, *, v_guess=None, tol_
     e_floor = 0.5 * m * 1e-6
     off = None if active.all() else ~active
     e = np.empty((len(e_c), nj))
+    # each row converges on its own and is then held: its answer never depends on its batch
+    moving = np.ones(len(e_c), bool)
     for it in range(1, max_iter + 1):  # noqa: B007 (returned)
         _accumulate(e, e_c, *_steps(drive(sub, v), off))
         v_new = np.sqrt(2 * np.maximum(e, e_floor) / m)
-        done = np.max(np.abs(v_new - v), initial=0.0) <= tol_m_s * max(1.0, float(v_new.max()))
-        v = v_new
-        if done:
+        row_done = (np.max(np.abs(v_new - v), axis=1, initial=0.0)
+                    <= tol_m_s * np.maximum(1.0, np.max(v_new, axis=1, initial=0.0)))
+        v[moving] = v_new[moving]
+        moving &= ~row_done
+        if not moving.any():
             break
     time = np.empty_like(v)
     _accumulate(time, np.zeros(len(e_c)), *_steps(c.wheel_radius_m / v, off))
@@ -549,18 +549,24 @@ def _steady_speed(t, c_i, r_i, ok, quadrature, *, v_hi=30.0, tol_m_s=1e-6, max_i
 
 
 def pairs(n_nodes, step, around=None, half=3):
-    """Candidate (catch, release) node pairs (P, Q) and their mask (catch < release <= L - 1)."""
+    """Candidate (catch, release) node pairs (P, Q) and their mask (catch < release <= L - 1).
+
+    A row's coarse grid is its own nodes 0, step, ... inside its window (the points past its end
+    masked, not clipped onto its last node): a row's candidates never depend on its batch.
+    """
     last = np.maximum(n_nodes - 1, 0)[:, None]
     if around is None:
-        g = np.arange(0, int(n_nodes.max(initial=1)), step)[None, :]
-        g = np.minimum(g, last)
+        g0 = np.arange(0, int(n_nodes.max(initial=1)), step)[None, :]
+        g = np.minimum(g0, last)
         c_i, r_i = np.broadcast_arrays(g[:, :, None], g[:, None, :])
+        own = (g0 == g)[:, :, None] & (g0 == g)[:, None, :]
     else:
         d = np.arange(-half, half + 1)
         c_i = np.clip(around[0][:, None, None] + d[None, :, None], 0, last[:, :, None])
         r_i = np.clip(around[1][:, None, None] + d[None, None, :], 0, last[:, :, None])
-    c_i, r_i = (np.ascontiguousarray(a.reshape(a.shape[0], -1)) for a in (c_i, r_i))
-    return c_i, r_i, r_i > c_i
+        own = np.ones(c_i.shape, bool)
+    c_i, r_i, own = (np.ascontiguousarray(a.reshape(a.shape[0], -1)) for a in (c_i, r_i, own))
+    return c_i, r_i, (r_i > c_i) & own
 
 
 def choose_contact(t: PushTerms, *, catch_i=None, release_i=None, quadrature="simpson"):
@@ -587,11 +593,7 @@ def choose_contact(t: PushTerms, *, catch_i=None, release_i=None, quadrature="si
         stop = np.where((after & ~f).any(1), stop, n) - 1
         c_i, r_i = first[:, None], np.maximum(stop, first)[:, None]
         return _steady_speed(t, c_i, r_i, r_i > c_i, quadrature)
-    c_i, r_i, ok = pairs(n, COARSE_STEP)   # coarse scan on the nodes, then the given quadrature
-    # each position on its own grid 0, 5, 10 ... (not the end of its window where a longer
-    # window in the same batch clips the grid there): a position's answer is the same in any map
-    g = np.arange(0, int(n.max(initial=1)), COARSE_STEP)
-    ok &= (c_i == np.repeat(g, g.size)) & (r_i == np.tile(g, g.size))
+    c_i, r_i, ok = pairs(n, COARSE_STEP)   # coarse scan on each position's own grid, then 1 deg
     v, c0, r0, _ = _steady_speed(t, c_i, r_i, ok, "trapezoid", tol_m_s=1e-2, line=True)
     c_i, r_i, ok = pairs(n, 1, around=(c0, r0))
     return _steady_speed(t, c_i, r_i, ok, quadrature, near=v)
