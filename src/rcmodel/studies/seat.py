@@ -230,7 +230,7 @@ def table(s: SeatStudy) -> pd.DataFrame:
             "push–recovery model: shoulder [mm]": _mm(f["push_shoulder_mm"]),
             "v_mean [m/s]": f"{f['push_v_mean_m_s']:.2f}",
             "on box edge ": "yes" if f["push_at_edge"] else "no",
-            "cycle + wheel_top: shoulder [mm]": _mm(w["push_shoulder_mm"]),
+            "push-recovery + wheel_top: shoulder [mm]": _mm(w["push_shoulder_mm"]),
             "v_mean [m/s] ": f"{w['push_v_mean_m_s']:.2f}",
             "on box edge  ": "yes" if w["push_at_edge"] else "no",
             "on wheel-top line": "yes" if w["push_on_seat_constraint"] else "no"})
@@ -244,7 +244,7 @@ def evidence_table(s: SeatStudy) -> pd.DataFrame:
     for f in s.free:
         sc = s.scans[s.scans["athlete"] == f["athlete"]].set_index("offset_mm")
         rows.append({
-            "athlete": f["athlete"], "cycle optimum [mm]": _mm(f["push_shoulder_mm"]),
+            "athlete": f["athlete"], "push-recovery optimum [mm]": _mm(f["push_shoulder_mm"]),
             "shoulder above wheel top [mm]": f"{f['above_wheel_top_mm']:.0f}",
             "implied pelvis [mm]": _mm(f["pelvis_mm"]),
             "pelvis behind the wheel's rear edge [mm]": f"{f['pelvis_behind_wheel_mm']:.0f}",
