@@ -198,3 +198,28 @@ def test_a_race_does_not_depend_on_its_batch(paper):
     many = push_sprint.race_time(setup, params, xs, ys)
     alone = [push_sprint.race_time(setup, params, xs[i:i + 1], ys[i:i + 1])[0] for i in range(8)]
     np.testing.assert_array_equal(many, alone)
+
+
+def test_races_on_processes_give_the_serial_times(paper, monkeypatch):
+    """``jobs`` processes race the blocks of :func:`race_time`: the same times as one process,
+    bit for bit, and the progress callback counts every position once."""
+    setup, params = paper
+    monkeypatch.setattr(push_sprint, "RACE_BLOCK", 3)          # 4 blocks for 2 workers
+    xs = np.array([0.2, 0.45, 0.1, 0.3, 0.5, 0.0, 0.25, 0.4, 0.35, 0.15])
+    ys = np.array([0.0, 0.1, 0.05, 0.3, 0.1, 0.2, 0.45, 0.05, 0.15, 0.25])
+    seen = []
+    serial = push_sprint.race_time(setup, params, xs, ys)
+    pooled = push_sprint.race_time(setup, params, xs, ys, jobs=2,
+                                   progress=lambda done, total: seen.append((done, total)))
+    np.testing.assert_array_equal(pooled, serial)
+    assert [t for _, t in seen] == [10] * 4 and sorted(d for d, _ in seen)[-1] == 10
+    assert len({d for d, _ in seen}) == 4
+
+
+@pytest.mark.parametrize("value", ["0", "two", "300"])
+def test_sprint_jobs_out_of_range_is_one_line(value, capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["sprint", "--model", "push", "--optimise", "--jobs", value])
+    assert e.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "--jobs" in err and value in err and ("1 to 256" in err or "whole number" in err)

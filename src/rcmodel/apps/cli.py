@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -66,6 +67,19 @@ def _common(p):
                    help="athlete file (default: data/athletes/paper.yaml, the paper's dataset)")
     p.add_argument("--params", metavar="NAME", default=None,
                    help="parameter set: literature (default), calibrated, paper-like, or a YAML file")
+
+
+def _count(name, lo, hi):
+    """argparse type: a whole number within [lo, hi], with a one-line message naming the option."""
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} = {show(text)}: not a whole number") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{name} = {v}: allowed range {lo} to {hi}")
+        return v
+    return parse
 
 
 POS_MM = _number("position", -1500, 1500, "mm", position=True)
@@ -207,6 +221,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="race length (default 100 m)")
     p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
+    p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=None, metavar="N",
+                   help="--model push --optimise: races run on N processes (default: every core)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model push: "
                    "the speed trace (t_s, distance_m, v_m_s, phase)")
@@ -490,8 +506,9 @@ def _sprint_push(args, setup, params) -> int:
         # the paper model's default grid (20 2) is too fine for integrated races: 50 10 instead
         steps = (push_sprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
                  else tuple(args.step_mm))
+        jobs = args.jobs or os.cpu_count() or 1
         opt = push_sprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m,
-                                   progress=_progress_line("sprint search")).to_dict()
+                                   progress=_progress_line("sprint search"), jobs=jobs).to_dict()
         x, y = (v / 1000 for v in opt["pelvis_mm"])
     else:
         opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)

@@ -106,6 +106,8 @@ OPTIONS = {
     ("sprint", "optimise"): "search the pelvis for the shortest time (coarse grid, then a fine "
                             "grid around its best)",
     ("sprint", "distance_m"): "race length [m]",
+    ("sprint", "jobs"): "--model push --optimise: the grid's races on N processes (default: "
+                        "every core; the answer is the same for any N)",
     ("sprint", "step_mm"): "coarse and fine grid steps of the pelvis search [mm] (--model push "
                            "uses 50 10 when these are left at 20 2)",
 }

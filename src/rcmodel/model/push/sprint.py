@@ -569,35 +569,66 @@ RACE_BLOCK = 8
 
 
 def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_rule=None,
-              progress=None):
+              progress=None, jobs=1):
     """Race times [s] at many pelvis positions [m] (broadcast, any shape; inf: no race).
 
     The positions race in lockstep, :data:`RACE_BLOCK` at a time (one batched decision and one
-    batched push per pass); ``progress(done, total)`` is called after each block.
+    batched push per pass), the blocks on ``jobs`` processes (a block's answer is its own: the
+    same times in any number of processes); ``progress(done, total)`` is called after each block.
     """
     L = race.check_distance(distance_m)
     rule = _torso_rule(params, torso_rule)
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
     fx, fy = xs.reshape(-1), ys.reshape(-1)
     out = np.empty(fx.size)
-    for a in range(0, fx.size, RACE_BLOCK):
-        b = min(a + RACE_BLOCK, fx.size)
-        out[a:b] = _race(setup, params, fx[a:b], fy[a:b], L, rule).t_s
+    blocks = [slice(a, min(a + RACE_BLOCK, fx.size)) for a in range(0, fx.size, RACE_BLOCK)]
+    done = 0
+    jobs = min(int(jobs), len(blocks))
+    if jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(jobs, mp_context=_fork_context()) as pool:
+            running = {pool.submit(_race_times, setup, params, fx[s], fy[s], L, rule): s
+                       for s in blocks}
+            for f in as_completed(running):
+                s = running[f]
+                out[s] = f.result()
+                done += s.stop - s.start
+                if progress is not None:
+                    progress(done, fx.size)
+        return out.reshape(xs.shape)
+    for s in blocks:
+        out[s] = _race_times(setup, params, fx[s], fy[s], L, rule)
         if progress is not None:
-            progress(b, fx.size)
+            progress(s.stop, fx.size)
     return out.reshape(xs.shape)
+
+
+def _race_times(setup, params, px, py, L, rule):
+    """The finish times of one block of :func:`race_time` (a process pool's task)."""
+    return _race(setup, params, px, py, L, rule).t_s
+
+
+def _fork_context():
+    """The ``fork`` start method where the platform has it (a worker inherits the loaded
+    modules: no import per worker), else the platform's default."""
+    import multiprocessing
+
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else None)
 
 
 def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRINT_BOX_MM["y"],
              steps_mm=None, distance_m=100.0, refine=False, torso_rule=None,
-             progress=None) -> search.Optimum:
+             progress=None, jobs=1) -> search.Optimum:
     """Best pelvis for the shortest race: the paper model's box, coarse to fine.
 
     The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
     pushes). Returns a :class:`~rcmodel.model.search.Optimum` (stages ``{"pelvis_mm",
     "t_100m_s" (or the distance's key), "t_s"}``). ``progress(stage, done, total)``, when given,
-    is told each grid's races as they finish (stage "coarse grid" or "fine grid").
+    is told each grid's races as they finish (stage "coarse grid" or "fine grid"); ``jobs``
+    processes race the grid's blocks (:func:`race_time`).
     """
     race.check_distance(distance_m)
     steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
@@ -612,7 +643,7 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
             def tell(done, total):
                 progress(stage, done, total)
         return race_time(setup, params, xx_mm / 1000, yy_mm / 1000, distance_m,
-                         torso_rule=torso_rule, progress=tell)
+                         torso_rule=torso_rule, progress=tell, jobs=jobs)
 
     r = search.coarse_to_fine(objective, x_mm, y_mm, steps_mm, maximise=False, refine=refine)
 
