@@ -112,6 +112,11 @@ def test_the_measured_error_table_is_within_the_stated_bound():
     assert e["max_error"] <= recovery.APPROX_ERROR_BOUND
     solved = df[df["converged"]]
     np.testing.assert_allclose(solved["ratio"], solved["approx_s"] / solved["full_s"], rtol=1e-4)
+    for joint in ("shoulder", "elbow"):       # the peak joint speeds, approximate / full
+        np.testing.assert_allclose(solved[f"peak_ratio_{joint}"],
+                                   solved[f"approx_peak_{joint}_deg_s"]
+                                   / solved[f"full_peak_{joint}_deg_s"], rtol=1e-4)
+        assert e[f"peak_{joint}_ratio_min"] > 0.3 and e[f"peak_{joint}_ratio_max"] < 2.0
 
 
 @pytest.mark.slow
@@ -129,5 +134,77 @@ def test_the_error_table_is_reproduced(paper):
     for (_, a), (_, b) in zip(new.iterrows(), old.iloc[[2, 6, 10]].iterrows(), strict=True):
         assert (a["catch_node"], a["release_node"]) == (b["catch_node"], b["release_node"])
         assert a["approx_s"] == pytest.approx(b["approx_s"], rel=1e-5)
+        assert a["approx_peak_elbow_deg_s"] == pytest.approx(b["approx_peak_elbow_deg_s"], rel=1e-5)
         if a["converged"] and b["converged"]:
             assert a["full_s"] == pytest.approx(b["full_s"], rel=1e-3)
+            assert a["full_peak_elbow_deg_s"] == pytest.approx(b["full_peak_elbow_deg_s"], rel=1e-2)
+
+
+def test_peak_joint_speed_of_one_joint_by_hand():
+    """One joint from rest to rest over d, speeding up at a_c and braking at a_e (constant): the
+    speed rises to v_s then falls, d = v_s^2 / (2 a_c) + v_s^2 / (2 a_e), so the peak is
+    v_s = sqrt(2 d a_e a_c / (a_e + a_c)) in T = v_s / a_c + v_s / a_e. Given twice that time,
+    the triangle profile d = v_s T / 2 peaks at 2 d / T whatever the accelerations, and its
+    accelerations scale as T^-2: lambda = 1/4."""
+    from rcmodel.model.push import recovery_speeds
+
+    d, a_c, a_e = np.array([0.8]), np.array([20.0]), np.array([80.0])
+    zero = np.zeros(1)
+    v_s = np.sqrt(2 * 0.8 * 80.0 * 20.0 / (80.0 + 20.0))
+    t_min = v_s / 20.0 + v_s / 80.0
+    bounds = (a_e, a_e, a_c, a_c)               # (e_+, e_-, c_+, c_-)
+    peak, lam, _ = recovery_speeds.stretched_profile(d, zero, zero, bounds, np.array([t_min]))
+    assert peak[0] == pytest.approx(v_s) and lam[0] == 1.0
+    peak, lam, _ = recovery_speeds.stretched_profile(d, zero, zero, bounds, np.array([2 * t_min]))
+    assert peak[0] == pytest.approx(2 * 0.8 / (2 * t_min), rel=1e-9)
+    assert lam[0] == pytest.approx(0.25, rel=1e-9)
+
+
+def test_the_non_limiting_joint_arrives_with_the_limiting_one(case):
+    """The recovery's peak joint speeds on a real case: the limiting joint's own bang-bang time is
+    the approximation's T (the repeated acceleration rule gives prepared_time's times); the other
+    joint's profile, its accelerations scaled by lambda < 1, takes T too; each peak is at least
+    the joint's speed at release and catch."""
+    from rcmodel.model.push import recovery_speeds
+
+    arm, beta, q0, w0, q1, w1 = case
+    p = recovery.prepare(arm, beta, q0, q1, w0, w1)
+    T = float(recovery.prepared_time(arm, p, 1.0, 1.0))
+    bounds = recovery_speeds._joint_bounds(arm, p, w0, w1)
+    t_own = recovery.bang_bang(p.d, w0, w1, *bounds)[0]
+    assert t_own.max() == pytest.approx(T, rel=1e-12)
+    peak, lam, _ = recovery_speeds.stretched_profile(p.d, w0, w1, bounds, T)
+    k = int(np.argmax(t_own))
+    assert lam[k] == 1.0 and lam[1 - k] < 1.0
+    t_lam = recovery.bang_bang(p.d, w0, w1, *(lam * b for b in bounds))[0]
+    np.testing.assert_allclose(t_lam, T, rtol=1e-9)
+    np.testing.assert_allclose(recovery_speeds.peak_joint_speeds(arm, p, 1.0, 1.0), peak)
+    assert np.all(peak >= np.maximum(np.abs(w0), np.abs(w1)))
+    # a longer recovery (a floor or a waiting catch) stretches both joints: slower peaks
+    slow = recovery_speeds.peak_joint_speeds(arm, p, 1.0, 1.0, time_s=2 * T)
+    assert np.all(slow <= peak + 1e-12)
+
+
+def test_cruise_reports_the_recovery_profiles_peak_joint_speeds(paper):
+    """Under ``dynamics`` the cruise's recovery joint speeds are the approximation's peaks: at
+    least the joint's speed at the release (the hand moving with the rim, |a_r| u_r) and at
+    least the mean speed |q_c - q_r| / T; under ``joints`` still the 15/8 x mean estimate."""
+    setup, params = paper
+    r = cruise.cruise(setup, params, 0.08, 0.332)
+    t = stroke.terms(setup, params, 0.08, 0.332)
+    ci = int(round((t.alpha_deg[0, 0] - float(r.catch_deg)) % 360))
+    ri = ci + int(r.contact_arc_deg)
+    rec = np.deg2rad([float(r.recovery_shoulder_speed_deg_s), float(r.recovery_elbow_speed_deg_s)])
+    dq = np.abs(t.q[0, 2 * ri] - t.q[0, 2 * ci])
+    assert np.all(rec >= dq / float(r.recovery_time_s))
+    tr = stroke.push(t, np.array([0]), np.array([ci]), np.array([ri - ci]),
+                     np.array([float(r.speed_catch_m_s)]))
+    u_r = float(recovery.hand_speed_m_s(t.c, tr.release_speed_m_s[0]))
+    assert np.all(rec >= np.abs(t.a[0, 2 * ri]) * u_r * (1 - 1e-9))
+    j = cruise.cruise(setup, params.replace(recovery_rule="joints"), 0.08, 0.332)
+    tj = stroke.terms(setup, params.replace(recovery_rule="joints"), 0.08, 0.332)
+    cj = int(round((tj.alpha_deg[0, 0] - float(j.catch_deg)) % 360))
+    rj = cj + int(j.contact_arc_deg)
+    mean = np.abs(tj.q[0, 2 * rj] - tj.q[0, 2 * cj]) / float(j.recovery_time_s)
+    np.testing.assert_allclose(np.deg2rad([float(j.recovery_shoulder_speed_deg_s),
+                                           float(j.recovery_elbow_speed_deg_s)]), 15 / 8 * mean)

@@ -137,11 +137,17 @@ NAMES: dict[str, tuple[str, str]] = {
     "resistive_energy_J": ("J", "energy the resistance takes over one stroke"),
     "force_effectiveness": ("", "tangential / total hand force over the push"),
     "peak_joint_speed_deg_s": ("deg/s", "peak joint speeds in the push {shoulder, elbow}"),
-    "recovery_joint_speed_deg_s": ("deg/s", "peak joint speeds in the recovery {shoulder, elbow}, "
-                                   "estimated: recovery_profile_factor (15/8, minimum jerk) x the "
-                                   "mean joint speed "
-                                   "|q_catch - q_release| / recovery_time_s, not the dynamics "
-                                   "recovery's own trajectory"),
+    "recovery_joint_speed_deg_s": ("deg/s", "peak joint speeds in the recovery {shoulder, elbow}: "
+                                   "under recovery_rule dynamics the peaks of the closed-form "
+                                   "approximation's per-joint one-switch profiles (an estimate of "
+                                   "the full minimum-time solution's, its error in "
+                                   "recovery_approximation.csv); under joints and revolution "
+                                   "recovery_profile_factor (15/8, minimum jerk) x the mean joint "
+                                   "speed |q_catch - q_release| / recovery_time_s"),
+    "recovery_shoulder_speed_deg_s": ("deg/s", "peak shoulder speed in the recovery (a push "
+                                      "table's row; as recovery_joint_speed_deg_s)"),
+    "recovery_elbow_speed_deg_s": ("deg/s", "peak elbow speed in the recovery (a push table's "
+                                   "row; as recovery_joint_speed_deg_s)"),
     "peak_shoulder_speed_deg_s": ("deg/s", "peak shoulder speed in the push"),
     "peak_elbow_speed_deg_s": ("deg/s", "peak elbow speed in the push"),
     "shoulder": ("", "the shoulder joint's entry of a per-joint map"),

@@ -35,11 +35,17 @@ ROWS = (
      "peak_shoulder_speed_push_deg_s", "deg/s"),
     ("peak elbow speed, push", "peak_elbow_speed_push_deg_s", "peak_elbow_speed_push_deg_s",
      "deg/s"),
-    ("shoulder speed, recovery (15/8 x mean)", "recovery_shoulder_speed_deg_s",
+    ("peak shoulder speed, recovery", "recovery_shoulder_speed_deg_s",
      "peak_shoulder_speed_recovery_deg_s", "deg/s"),
-    ("elbow speed, recovery (15/8 x mean)", "recovery_elbow_speed_deg_s",
+    ("peak elbow speed, recovery", "recovery_elbow_speed_deg_s",
      "peak_elbow_speed_recovery_deg_s", "deg/s"),
 )
+#: Appended to the recovery speeds' labels under the ``joints`` and ``revolution`` recovery rules,
+#: whose recovery speeds are the minimum-jerk estimate (``dynamics``: the approximation's own
+#: per-joint profiles, :mod:`rcmodel.model.push.recovery_speeds`).
+ESTIMATE_LABEL = " (15/8 x mean)"
+#: The joints of the recovery's peak speeds (the push model's order).
+JOINTS = ("shoulder", "elbow")
 #: Hand speed at contact measured by Lewis et al. 2018 (posture-recovery.md sec. 3; frame and
 #: chair speed not stated): 7.2-9.3 m/s.
 HAND_SPEED_CONTACT_M_S = (7.2, 9.3)
@@ -52,8 +58,17 @@ STROKE_KEYS = ("push_frequency_hz", "push_time_s", "recovery_time_s", "relative_
 
 def _stroke_row(r) -> dict:
     """The rhythm keys of one stroke (a cruise's ``at()`` or a sprint push), catch and release
-    along the hand's travel as measured (``*_travel_deg``, the one converter)."""
-    return {**{k: r[k] for k in STROKE_KEYS},
+    along the hand's travel as measured (``*_travel_deg``, the one converter), and its peak joint
+    speeds in the push and the recovery (a cruise's per-joint maps or a push row's columns)."""
+    speeds = {}
+    for joint in JOINTS:
+        push = (r["peak_joint_speed_deg_s"][joint] if "peak_joint_speed_deg_s" in r
+                else r[f"peak_{joint}_speed_deg_s"])
+        rec = (r["recovery_joint_speed_deg_s"][joint] if "recovery_joint_speed_deg_s" in r
+               else r[f"recovery_{joint}_speed_deg_s"])
+        speeds.update({f"peak_{joint}_speed_push_deg_s": float(push),
+                       f"recovery_{joint}_speed_deg_s": float(rec)})
+    return {**{k: r[k] for k in STROKE_KEYS}, **speeds,
             "catch_travel_deg": float(travel_angle_deg(r["catch_deg"])),
             "release_travel_deg": float(travel_angle_deg(r["release_deg"]))}
 
@@ -63,12 +78,7 @@ def _cruising(setup, params):
 
     x, y = setup.seat.shoulder_mm
     r = cruise.cruise(setup, params, x / 1000, y / 1000).at()
-    return {**_stroke_row(r),
-            "peak_shoulder_speed_push_deg_s": r["peak_joint_speed_deg_s"]["shoulder"],
-            "peak_elbow_speed_push_deg_s": r["peak_joint_speed_deg_s"]["elbow"],
-            "recovery_shoulder_speed_deg_s": r["recovery_joint_speed_deg_s"]["shoulder"],
-            "recovery_elbow_speed_deg_s": r["recovery_joint_speed_deg_s"]["elbow"],
-            "v_mean_m_s": r["v_mean_m_s"]}
+    return {**_stroke_row(r), "v_mean_m_s": r["v_mean_m_s"]}
 
 
 def _sprint(setup, params):
@@ -122,6 +132,8 @@ def rhythm_table(setup=None, params=None) -> pd.DataFrame:
             m = df[df["quantity"] == meas]
             text = "; ".join(_measured_text(r) for _, r in m.iterrows()) or "not found"
             src = ", ".join(sorted(set(m["source_key"] + " (" + m["certainty"] + ")")))
+        if key.startswith("recovery_") and params.recovery_rule != "dynamics":
+            label += ESTIMATE_LABEL
         rows.append({"quantity": label, "unit": unit, "model, cruising": cr.get(key, np.nan),
                      "model, 100 m (last push)": sp.get(key, np.nan), "measured": text,
                      "source": src})
@@ -132,10 +144,12 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=None,
                         speeds_m_s=(4.0, 7.0), fractions=((0.2, 0.5), (0.3, 0.7), (0.4, 0.6),
                                                           (0.5, 0.9))) -> pd.DataFrame:
     """Full (collocation) and approximate recovery times on a set of cases: catch and release at
-    fractions of each shoulder's reach window, at each chair speed, matched catch. Cases the
+    fractions of each shoulder's reach window, at each chair speed, matched catch, and the peak
+    joint speeds [deg/s] of both (full: max |w| over the collocation's nodes; approximate:
+    :func:`rcmodel.model.push.recovery_speeds.peak_joint_speeds`) with their ratios. Cases the
     approximation finds infeasible (a catch speed no joint can reach) are kept with NaN."""
     from rcmodel.inputs.config import load
-    from rcmodel.model.push import recovery, stroke
+    from rcmodel.model.push import recovery, recovery_speeds, stroke
 
     if setup is None or params is None:
         setup, params = load()
@@ -154,13 +168,21 @@ def approximation_error(setup=None, params=None, *, shoulders_mm=None,
                 q0, q1 = t.q[0, 2 * ri], t.q[0, 2 * ci]
                 w0, w1 = t.a[0, 2 * ri] * u, t.a[0, 2 * ci] * u
                 ta = float(recovery.approx_time(arm, beta, q0, w0, q1, w1))
-                tf, ok = np.nan, False
+                pa = np.rad2deg(recovery_speeds.peak_joint_speeds(
+                    arm, recovery.prepare(arm, beta, q0, q1, w0, w1), 1.0, 1.0))
+                tf, ok, pf = np.nan, False, np.full(2, np.nan)
                 if np.isfinite(ta):
                     sol = recovery.solve(arm, beta, q0, w0, q1, w1, check=False)
                     tf, ok = sol.time_s, sol.success
-                rows.append({"shoulder_mm": (x, y), "speed_m_s": v, "catch_node": ci,
-                             "release_node": ri, "approx_s": ta, "full_s": tf, "converged": ok,
-                             "ratio": ta / tf if ok else np.nan})
+                    pf = np.rad2deg(np.abs(sol.w_rad_s).max(0))
+                row = {"shoulder_mm": (x, y), "speed_m_s": v, "catch_node": ci,
+                       "release_node": ri, "approx_s": ta, "full_s": tf, "converged": ok,
+                       "ratio": ta / tf if ok else np.nan}
+                for j, joint in enumerate(JOINTS):
+                    row[f"approx_peak_{joint}_deg_s"] = pa[j]
+                    row[f"full_peak_{joint}_deg_s"] = pf[j]
+                    row[f"peak_ratio_{joint}"] = pa[j] / pf[j] if ok else np.nan
+                rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -172,13 +194,21 @@ PROPULSION_CYCLE = REFERENCE_DIR / "propulsion_cycle.csv"
 
 def error_summary(df: pd.DataFrame | None = None) -> dict:
     """Cases, solved cases and the approximation's ratio to the full solution (min, median, max)
-    and its largest and RMS relative error, from :func:`approximation_error`'s table (default: the
+    and its largest and RMS relative error, the ratio of its peak joint speeds to the full
+    solution's (``peak_<joint>_ratio_*``), from :func:`approximation_error`'s table (default: the
     written file)."""
     df = pd.read_csv(ERROR_TABLE) if df is None else df
     r = df["ratio"].dropna().to_numpy()
-    return {"cases": int(len(df)), "solved": int(r.size), "ratio_min": float(r.min()),
-            "ratio_median": float(np.median(r)), "ratio_max": float(r.max()),
-            "max_error": float(np.abs(r - 1).max()), "rms_error": float(np.sqrt(np.mean((r - 1) ** 2)))}
+    out = {"cases": int(len(df)), "solved": int(r.size), "ratio_min": float(r.min()),
+           "ratio_median": float(np.median(r)), "ratio_max": float(r.max()),
+           "max_error": float(np.abs(r - 1).max()),
+           "rms_error": float(np.sqrt(np.mean((r - 1) ** 2)))}
+    for joint in JOINTS:          # the peak joint speeds, approximate / full
+        k = df[f"peak_ratio_{joint}"].dropna().to_numpy()
+        out.update({f"peak_{joint}_ratio_min": float(k.min()),
+                    f"peak_{joint}_ratio_median": float(np.median(k)),
+                    f"peak_{joint}_ratio_max": float(k.max())})
+    return out
 
 
 def texts() -> dict:

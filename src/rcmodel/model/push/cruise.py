@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rcmodel.errors import InputError
+from rcmodel.model.push import recovery_speeds
 from rcmodel.model.push.recovery import CATCH_RULES, hand_speed_m_s, state_recovery
 from rcmodel.model.push.stroke import (
     H_RAD,
@@ -80,11 +81,14 @@ class Cruise:
 
     Speeds [m/s], times [s], angles [deg] (catch and release as alpha of the hand, the model's
     convention: 0 = top, 90 = rear, 180 = bottom, 270 = front; the push runs to decreasing
-    alpha), joint speeds [deg/s] (``peak_*``: the largest in the push; ``recovery_*``: an
-    ESTIMATE of the recovery's peak joint speeds, ``recovery_profile_factor`` (15/8, the minimum-jerk
-    profile, Flash & Hogan 1985) times the mean speed |q_catch - q_release| / ``recovery_time_s``;
-    not the joint speeds of the dynamics recovery, whose closed form gives a time, not a
-    trajectory), work and energy [J] (all arms). ``reason``: '' | no_reach |
+    alpha), joint speeds [deg/s] (``peak_*``: the largest in the push, |dq/ds| times the hand's
+    speed over the push's fine points; ``recovery_*``: the recovery's peak joint speeds, under
+    ``recovery_rule: dynamics`` those of the closed-form approximation's per-joint profiles
+    (:func:`rcmodel.model.push.recovery_speeds.recovery_peak_speeds`, an estimate of the full
+    solution's peaks, its measured error in ``data/reference/recovery_approximation.csv``); under
+    ``joints`` and ``revolution`` an ESTIMATE, ``recovery_profile_factor`` (15/8, the minimum-jerk
+    profile, Flash & Hogan 1985) times the mean speed |q_catch - q_release| /
+    ``recovery_time_s``), work and energy [J] (all arms). ``reason``: '' | no_reach |
     too_weak.
     """
 
@@ -186,7 +190,8 @@ def solve_terms(t: PushTerms, *, catch_i=None, release_i=None, hold_speed=False,
         qdot = np.abs(sub.a) * hand_speed[..., None]
         peak = np.rad2deg(np.where(inside[..., None], qdot, 0.0).max(1))
         out["peak_shoulder_speed_deg_s"][ok], out["peak_elbow_speed_deg_s"][ok] = peak.T
-        rec = c.recovery_profile_factor * np.abs(t.q[ok, 2 * ri] - t.q[ok, 2 * ci]) / dur[:, None]
+        rec = recovery_speeds.recovery_joint_speeds(t, ok, ci, ri, v_tr[np.arange(len(ok)), 2 * n],
+                                                    v_tr[:, 0], dur)
         out["recovery_shoulder_speed_deg_s"][ok], out["recovery_elbow_speed_deg_s"][ok] = \
             np.rad2deg(rec).T
         inv_v = 1.0 / v_tr

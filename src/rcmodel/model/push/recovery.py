@@ -42,7 +42,7 @@ Solved two ways:
     the eccentric bound, speeding-up segments with the velocity factor at half their top speed;
     T = max over the joints. Its error against :func:`solve` is measured by
     :func:`rcmodel.studies.rhythm.approximation_error` and stated in the book and in
-    :data:`APPROX_ERROR_BOUND` (tested): on 24 cases (19 solved) it is 0.93-1.43 times the full
+    :data:`APPROX_ERROR_BOUND` (tested): on 24 cases (21 solved) it is 0.80-1.43 times the full
     solution, median 1.14, RMS error 20 %, mostly longer (it neglects the joints' coupling, which
     the full solution exploits); it is not a bound either way.
 
@@ -67,7 +67,7 @@ N_INTERVALS = 16
 W_SCALE = 10.0
 #: Largest relative error of :func:`approx_time` against :func:`solve` over the measured cases
 #: (:func:`rcmodel.studies.rhythm.approximation_error`, ``data/reference/recovery_approximation.csv``:
-#: 19 of 24 cases solved, approx / full 0.93-1.43, median 1.14, RMS error 20 %); tests hold the
+#: 21 of 24 cases solved, approx / full 0.80-1.43, median 1.14, RMS error 20 %); tests hold the
 #: approximation to it.
 APPROX_ERROR_BOUND = 0.45
 
@@ -421,6 +421,11 @@ def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
     """
     p = prepare(arm, beta_rad, q0, q1, w0, w1)
     return prepared_time(arm, p, 1.0, 1.0)
+
+
+#: The closed form's pieces under public names (:mod:`rcmodel.model.push.recovery_speeds` builds
+#: the recovery's peak joint speeds on them).
+bang_bang, concentric_torque = _bang_bang, _concentric
 
 
 # ------------------------------------------------------------------------------------------

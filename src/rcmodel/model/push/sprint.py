@@ -487,9 +487,22 @@ def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
 
 
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
+    """One push's row (the first row of ``tr``), with its peak joint speeds [deg/s] in the push
+    (|dq/ds| x the hand's speed over the fine points, as the cruise) and in the recovery after
+    it (:func:`rcmodel.model.push.recovery_speeds.recovery_joint_speeds`, the hand matched at the
+    next catch to the chair's speed at the recovery's end)."""
+    from rcmodel.model.push import recovery_speeds
+
     c = t.c
     a_c, a_r = t.alpha_deg[row, 2 * ci], t.alpha_deg[row, 2 * (ci + n)]
     work = c.arms * stroke.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
+    j = 2 * int(n) + 1
+    hand = recovery.hand_speed_m_s(c, tr.speed_m_s[0, :j])[:, None]
+    push = np.rad2deg((np.abs(tr.sub.a[0, :j]) * hand).max(0))
+    v_c = stroke.coast(v_rel, t_rec if np.isfinite(t_rec) else 0.0, mass_kg=c.mass_kg, f0_N=c.f0_N,
+                       f2_N_s2_m2=c.f2_N_s2_m2)[0]
+    rec = np.rad2deg(recovery_speeds.recovery_joint_speeds(
+        t, [row], [ci], [ci + n], [v_rel], [v_c], [t_rec])[0])
     return {"push": k + 1, "t_catch_s": t0, "distance_catch_m": x0, "v_catch_m_s": v0,
             "v_release_m_s": float(v_rel), "v_mean_m_s": float(dist / (t_push + t_rec)),
             "catch_deg": float(a_c), "release_deg": float(a_r),
@@ -497,7 +510,9 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
             "recovery_time_s": float(t_rec), "push_frequency_hz": float(1 / (t_push + t_rec)),
             "relative_push_time": float(t_push / (t_push + t_rec)), "beta_deg": float(beta_deg),
             "hand_speed_catch_m_s": float(recovery.hand_speed_m_s(c, v0)),
-            "work_J": float(work)}
+            "work_J": float(work),
+            **{f"peak_{name}_speed_deg_s": float(push[i]) for i, name in enumerate(stroke.JOINTS)},
+            **{f"recovery_{name}_speed_deg_s": float(rec[i]) for i, name in enumerate(stroke.JOINTS)}}
 
 
 def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, *,
@@ -555,6 +570,9 @@ def _summary(trace, pushes, L, pelvis_mm, rule) -> dict:
                 "push_time_s": float(last["push_time_s"]),
                 "recovery_time_s": float(last["recovery_time_s"]),
                 "hand_speed_catch_m_s": float(last["hand_speed_catch_m_s"]),
+                **{f"{kind}_joint_speed_deg_s": {j: float(last[f"{kind}_{j}_speed_deg_s"])
+                                                 for j in stroke.JOINTS}
+                   for kind in ("peak", "recovery")},
                 "catch_rule": CATCH_RULES[0]})
     return out
 
