@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 from pathlib import Path
@@ -18,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from rcmodel import io, paper
-from rcmodel.apps import athlete_cmd, clihelp
+from rcmodel.apps import argtypes, athlete_cmd, clihelp
 from rcmodel.errors import InputError
 from rcmodel.inputs.config import Setup, load
 from rcmodel.inputs.safeyaml import show
@@ -44,58 +43,11 @@ def _emit_json(obj) -> None:
     sys.stdout.write(json.dumps(io.canonical(obj, digits=None), indent=2) + "\n")
 
 
-def _number(name, lo, hi, unit, *, position=False):
-    """argparse type: a finite float within [lo, hi], with a one-line message naming the option;
-    a ``position`` [mm] is 0 or at least 1 mm from it (0.33 is metres, as in an athlete file)."""
-    def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {show(text)}: not a number") from None
-        if not (math.isfinite(v) and lo <= v <= hi):
-            raise argparse.ArgumentTypeError(
-                f"{name} = {show(text)[1:-1]}: allowed range {lo:g} to {hi:g} {unit}".rstrip())
-        if position and 0 < abs(v) < 1:
-            raise argparse.ArgumentTypeError(
-                f"{name} = {show(text)[1:-1]}: the unit is mm; a value below 1 looks like metres")
-        return v
-    return parse
-
-
 def _common(p):
     p.add_argument("--athlete", metavar="FILE", default=None,
                    help="athlete file (default: data/athletes/paper.yaml, the paper's dataset)")
     p.add_argument("--params", metavar="NAME", default=None,
                    help="parameter set: literature (default), calibrated, paper-like, or a YAML file")
-
-
-def _count(name, lo, hi):
-    """argparse type: a whole number within [lo, hi], with a one-line message naming the option."""
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {show(text)}: not a whole number") from None
-        if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{name} = {v}: allowed range {lo} to {hi}")
-        return v
-    return parse
-
-
-POS_MM = _number("position", -1500, 1500, "mm", position=True)
-
-
-def _model(allowed):
-    """argparse type of ``--model``: a family of :mod:`rcmodel.studies.families` (or ``both``);
-    the deprecated ``cycle`` is read as ``push`` with a one-line notice on stderr."""
-    def parse(text):
-        from rcmodel.studies import families
-
-        try:
-            return families.resolve(text, allowed=allowed)
-        except InputError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-    return parse
 
 
 MODEL_HELP = ("paper: the paper's model (one push per wheel revolution, constant speed); push: the "
@@ -110,16 +62,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("kinematics", help="Annex joint angles over alpha at one shoulder")
     _common(p)
-    p.add_argument("--shoulder-mm", nargs=2, type=POS_MM, required=True, metavar=("X", "Y"))
-    p.add_argument("--beta-deg", type=_number("--beta-deg", -90, 90, "deg"), default=None,
+    p.add_argument("--shoulder-mm", nargs=2, type=argtypes.POS_MM, required=True, metavar=("X", "Y"))
+    p.add_argument("--beta-deg", type=argtypes.number("--beta-deg", -90, 90, "deg"), default=None,
                    help="torso angle to the horizontal (default: the seat's torso_deg)")
     p.add_argument("--csv", required=True, metavar="FILE|-", help="output table ('-': stdout)")
     p.set_defaults(func=cmd_kinematics)
 
     p = sub.add_parser("cycle", help="energy of one push cycle at one shoulder and speed")
     _common(p)
-    p.add_argument("--shoulder-mm", nargs=2, type=POS_MM, required=True, metavar=("X", "Y"))
-    p.add_argument("--speed-m-s", type=_number("--speed-m-s", 0, 30, "m/s"), required=True)
+    p.add_argument("--shoulder-mm", nargs=2, type=argtypes.POS_MM, required=True, metavar=("X", "Y"))
+    p.add_argument("--speed-m-s", type=argtypes.number("--speed-m-s", 0, 30, "m/s"), required=True)
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--csv", metavar="FILE|-", help="per-alpha energy, torques and joint speeds")
     p.set_defaults(func=cmd_cycle)
@@ -127,26 +79,26 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("long", help="long-distance model: v_max at a shoulder, or the optimum")
     _common(p)
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--shoulder-mm", nargs=2, type=POS_MM, metavar=("X", "Y"))
+    g.add_argument("--shoulder-mm", nargs=2, type=argtypes.POS_MM, metavar=("X", "Y"))
     g.add_argument("--optimise", "--optimize", action="store_true",
                    help="the paper's coarse-to-fine search, then a continuous refinement")
-    p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
+    p.add_argument("--step-mm", nargs=2, type=argtypes.number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
     p.add_argument("--json", action="store_true")
-    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+    p.add_argument("--model", type=argtypes.model(("paper", "push")), default="paper",
                    help=MODEL_HELP + " (default: paper)")
     p.set_defaults(func=cmd_long)
 
     p = sub.add_parser("map", help="v_max and cycle energy over a shoulder grid")
     _common(p)
-    p.add_argument("--x-mm", nargs=2, type=POS_MM, required=True, metavar=("A", "B"))
-    p.add_argument("--y-mm", nargs=2, type=POS_MM, required=True, metavar=("A", "B"))
-    p.add_argument("--step-mm", type=_number("--step-mm", 0.5, 500, "mm"), required=True)
-    p.add_argument("--speed-m-s", type=_number("--speed-m-s", 0, 30, "m/s"), default=None,
+    p.add_argument("--x-mm", nargs=2, type=argtypes.POS_MM, required=True, metavar=("A", "B"))
+    p.add_argument("--y-mm", nargs=2, type=argtypes.POS_MM, required=True, metavar=("A", "B"))
+    p.add_argument("--step-mm", type=argtypes.number("--step-mm", 0.5, 500, "mm"), required=True)
+    p.add_argument("--speed-m-s", type=argtypes.number("--speed-m-s", 0, 30, "m/s"), default=None,
                    help="speed of the energy column (default: the paper's optimal speed, "
                         f"{paper.LONG_FINE_V_MAX_M_S:g} m/s)")
     p.add_argument("--csv", metavar="FILE|-", default="-")
-    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+    p.add_argument("--model", type=argtypes.model(("paper", "push")), default="paper",
                    help="paper: v_max and the cycle energy W; push: the push-recovery model's "
                         "cruising stroke (default: paper)")
     p.set_defaults(func=cmd_map)
@@ -189,7 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="vary an athlete-file field (dotted name, inclusive range or A,B,C); "
                         "repeat for a second field. No notebooks: a table and a figure")
     p.add_argument("--quick", action="store_true", help="coarse search grids (tests, previews)")
-    p.add_argument("--timeout", type=_number("--timeout", 1, 86400, "s"), default=600.0,
+    p.add_argument("--timeout", type=argtypes.number("--timeout", 1, 86400, "s"), default=600.0,
                    help="per-cell execution timeout of a report [s] (default 600)")
     p.add_argument("--template", metavar="NOTEBOOK", default=None,
                    help="report template (default: the athlete report shipped in rcmodel/report)")
@@ -202,26 +154,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
                    help="run the reports on a Dask cluster (dask.distributed) instead of --jobs "
                         "local processes; files are still written here (README: Sweeps on a cluster)")
-    p.add_argument("--model", type=_model(("paper", "push", "both")), default="both",
+    p.add_argument("--model", type=argtypes.model(("paper", "push", "both")), default="both",
                    help="race models in the reports: both (default: the paper's beside the "
                         "push-recovery model), paper (the paper's alone), push (the push-recovery "
                         "model alone)")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("sprint", help="sprint model: a race from rest at a pelvis, or the optimum")
     _common(p)
-    p.add_argument("--model", type=_model(("paper", "push")), default="paper",
+    p.add_argument("--model", type=argtypes.model(("paper", "push")), default="paper",
                    help=MODEL_HELP + " (default: paper)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--pelvis-mm", nargs=2, type=POS_MM, metavar=("X", "Y"),
+    g.add_argument("--pelvis-mm", nargs=2, type=argtypes.POS_MM, metavar=("X", "Y"),
                    help="pelvis relative to the rear axle (X backwards, as in the Annex; "
                         "default: the athlete file's seat.pelvis_mm)")
     g.add_argument("--optimise", "--optimize", action="store_true",
                    help="coarse-to-fine search of the pelvis for the shortest time")
-    p.add_argument("--distance-m", type=_number("--distance-m", 1, 10000, "m"), default=100.0,
+    p.add_argument("--distance-m", type=argtypes.number("--distance-m", 1, 10000, "m"), default=100.0,
                    help="race length (default 100 m)")
-    p.add_argument("--step-mm", nargs=2, type=_number("--step-mm", 0.5, 200, "mm"),
+    p.add_argument("--step-mm", nargs=2, type=argtypes.number("--step-mm", 0.5, 200, "mm"),
                    default=[20.0, 2.0], metavar=("COARSE", "FINE"))
-    p.add_argument("--jobs", type=_count("--jobs", 1, 256), default=None, metavar="N",
+    p.add_argument("--jobs", type=argtypes.count("--jobs", 1, 256), default=None, metavar="N",
                    help="--model push --optimise: races run on N processes (default: every core)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--csv", metavar="FILE|-", help="per-cycle table ('-': stdout); --model push: "
@@ -239,7 +191,7 @@ def _add_seat(sub) -> None:
     _common(p)
     p.add_argument("--event", choices=("long", "sprint"), default="long",
                    help="long: cruising speed; sprint: 100 m from rest")
-    p.add_argument("--model", type=_model(("paper", "push")), default="paper", help=MODEL_HELP)
+    p.add_argument("--model", type=argtypes.model(("paper", "push")), default="paper", help=MODEL_HELP)
     p.add_argument("--quick", action="store_true", help="coarser grids (a few mm less precise)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=cmd_seat)

@@ -536,12 +536,13 @@ def speed_line(t, c_i, r_i, ok):
     return t0, t1, lim
 
 
-def pair_recovery(t, c_i, r_i, v_m_s=None):
+def pair_recovery(t, c_i, r_i, v_m_s=None, *, prep=None):
     """Recovery time of candidate pairs (P, Q) at chair speed ``v_m_s`` (P,) (needed by the
-    ``dynamics`` rule; the constant-speed balance: the same speed at release and catch)."""
+    ``dynamics`` rule; the constant-speed balance: the same speed at release and catch);
+    ``prep``: the pairs' :func:`pair_prepared` terms, when the caller has them."""
     rows = np.arange(t.q.shape[0])[:, None]
     if t.c.recovery_rule != "dynamics":
         return state_recovery(t, rows, c_i, r_i, None)
     u = hand_speed_m_s(t.c, np.asarray(v_m_s, float))[:, None]
-    prep = pair_prepared(t, c_i, r_i)
+    prep = pair_prepared(t, c_i, r_i) if prep is None else prep
     return np.maximum(t.c.recovery_min_s, prepared_time(t.c.arm, prep, u, u))

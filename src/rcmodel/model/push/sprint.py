@@ -36,8 +36,9 @@ catch pose (catch and release on a 4 deg grid of the reach window, then +-3 deg 
 rest (v = 0) the rate has no meaning and the first push is the one with the largest net work
 n W - F_res(0) R_wheel theta_cr. The search is local between full searches (the torso rows and the
 grid pairs around the previous push's choice; all of them at the first push, every
-:data:`FULL_EVERY` pushes and whenever the best lies on the local window's edge), so it can miss
-a distant better choice between two full searches. The push itself is then integrated with the
+:data:`rcmodel.model.push.decisions.FULL_EVERY` pushes and whenever the best lies on the local
+window's edge, :class:`rcmodel.model.push.decisions.Decisions`), so it can miss a distant better
+choice between two full searches. The push itself is then integrated with the
 true dynamics from v (the choice is an estimate, the race is not). This rule is ours (the paper
 has no catch or release; an ASSUMPTION); the cruising model's ``contact_rule`` is a periodic
 optimum and does not apply to a race from rest.
@@ -63,7 +64,7 @@ import numpy as np
 from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
-from rcmodel.model.push import recovery, settings, stroke
+from rcmodel.model.push import decisions, recovery, settings, stroke
 from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
@@ -77,15 +78,8 @@ REPORTED_M = (100.0, 200.0, 400.0)
 #: Relative tolerance of each push's fixed-point iteration (:func:`rcmodel.model.push.stroke.push`).
 PUSH_TOL = 1e-7
 TORSO_RULES = ("cycle", "fixed")
-#: Catch and release grid step of the coarse decision [nodes = deg].
-COARSE_NODES = 4
 #: Default grid steps of :func:`optimise` [mm] (coarse, fine).
 STEPS_MM = (50.0, 10.0)
-#: Torso rows scored around the previous best, and the period of a search over all of them.
-BETA_WINDOW = 2
-FULL_EVERY = 10
-#: Coarse grid steps around the previous catch and release scored between full searches.
-PAIR_WINDOW = 2
 
 
 def _betas_deg(setup, torso_rule):
@@ -103,185 +97,6 @@ def _torso_rule(params, torso_rule):
                          f"{', '.join(TORSO_RULES)} (a new beta at every degree would move the "
                          "shoulder while the hand holds the rim)")
     return rule
-
-
-class _Decisions:
-    """The greedy choice of (torso row, catch node, push steps) for many positions at once.
-
-    ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
-    :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
-    (:func:`rcmodel.model.push.stroke.choose_contact`'s pair grids). The recovery times of every
-    grid pair are computed once (``dynamics``: a line in the speed,
-    :func:`rcmodel.model.push.recovery.speed_line`).
-    Each call scores the torso rows within +-:data:`BETA_WINDOW` of a position's previous best
-    (all rows at the first call, every :data:`FULL_EVERY` calls, and again with all rows for a
-    position whose best lands on the edge of its window), so that the search costs a few rows per
-    position.
-    """
-
-    def __init__(self, t: stroke.PushTerms, n_pos: int, n_beta: int):
-        self.t, self.P, self.B = t, n_pos, n_beta
-        self.W = min(2 * BETA_WINDOW + 1, n_beta)
-        self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
-        dyn = t.c.recovery_rule == "dynamics"
-        self.trec = None if dyn else recovery.pair_recovery(t, self.c_i, self.r_i)
-        if dyn:
-            self.rec_fit = recovery.speed_line(t, self.c_i, self.r_i, self.ok)
-        self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
-        # the real pairs, in row then grid order (a full search scores only these: ~1/8 of the
-        # square grid of the batch's longest window)
-        self.e_row, self.e_q = np.nonzero(self.ok)
-        self.e_c, self.e_r = self.c_i[self.e_row, self.e_q], self.r_i[self.e_row, self.e_q]
-        self.e_pos, self.e_beta = np.divmod(self.e_row, n_beta)
-        self.e_rec = (self.trec[self.e_row, self.e_q],) if not dyn else \
-            tuple(a[self.e_row, self.e_q] for a in self.rec_fit)
-        self.best = np.zeros(n_pos, dtype=np.intp)
-        self.pair = np.zeros(n_pos, dtype=np.intp)
-        self.calls = 0
-
-    def _score(self, rows, v, cum, c_i, r_i, ok, trec):
-        rr = np.arange(len(rows))[:, None]
-        return self._rate(cum[rr, r_i] - cum[rr, c_i], r_i - c_i, v[:, None], ok, trec)
-
-    def _rate(self, dcum, n, vv, ok, trec):
-        """The decision's score (module docstring) of pairs n nodes apart with one arm's work
-        ``dcum`` at speeds ``vv`` (broadcast)."""
-        c = self.t.c
-        work = c.arms * dcum
-        dist = c.wheel_radius_m * n * stroke.H_RAD
-        f = c.f0_N + c.f2_N_s2_m2 * vv * vv
-        with np.errstate(divide="ignore", invalid="ignore"):
-            gain = work - f * (dist + vv * trec)
-            rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
-        # from rest a push must gain energy; under way the best push is taken even where the
-        # constant-speed estimate says it no longer gains (the plateau of top speed: the race's
-        # own dynamics, not the estimate, decide whether the chair slows)
-        return np.where(ok & np.isfinite(gain) & ((gain > 0) | (vv > 0)), rate, -np.inf)
-
-    def _search(self, pos, v, full):
-        """Best (beta, coarse pair index, score) of positions ``pos`` at speeds ``v``.
-
-        ``full``: every torso row and every coarse pair; otherwise the rows around each
-        position's previous best and the pairs within +-:data:`PAIR_WINDOW` grid steps of its
-        previous catch and release.
-        """
-        if full:
-            return self._search_all(pos, v)
-        B, W = self.B, self.W
-        lo = np.clip(self.best[pos] - (W // 2), 0, B - W)
-        beta = lo[:, None] + np.arange(W)[None, :]                     # (m, W)
-        rows = (pos[:, None] * B + beta).reshape(-1)
-        vr = np.repeat(v, W)
-        cum = stroke.cumulative_work(self.t.rows(rows), vr)
-        G = self.G
-        a, b = np.divmod(np.repeat(self.pair[pos], W), G)
-        d = np.arange(-PAIR_WINDOW, PAIR_WINDOW + 1)
-        aa = np.clip(a[:, None, None] + d[None, :, None], 0, G - 1)
-        bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
-        q = (aa * G + bb).reshape(rows.size, -1)
-        take = np.take_along_axis
-        ok = take(self.ok[rows], q, 1)
-        s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        ok, self._pair_recovery(rows, q, vr, ok))
-        s = s.reshape(len(pos), W, -1)
-        flat = s.reshape(len(pos), -1)
-        k = np.argmax(flat, 1)
-        w, j = np.divmod(k, s.shape[2])
-        m = np.arange(len(pos))
-        qq = q.reshape(len(pos), W, -1)[m, w, j]
-        edge = ((w == 0) & (lo > 0)) | ((w == W - 1) & (lo + W < B))
-        a0, b0 = np.divmod(self.pair[pos], G)         # the best pair on the window's inner edge
-        ab, bb = np.divmod(qq, G)
-        edge |= ((ab == a0 - PAIR_WINDOW) & (ab > 0)) | ((ab == a0 + PAIR_WINDOW) & (ab < G - 1))
-        edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
-        return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
-
-    def _search_all(self, pos, v):
-        """:meth:`_search` over every torso row and every real pair of positions ``pos``
-        (ascending), scored pair by pair (the flat list of :meth:`__init__`), the first best in
-        row then grid order (as an argmax over the rows' square grids would pick it)."""
-        B, m = self.B, len(pos)
-        every = m == self.P
-        inv = np.full(self.P, -1)
-        inv[pos] = np.arange(m)
-        sel = slice(None) if every else np.flatnonzero(inv[self.e_pos] >= 0)
-        li = inv[self.e_pos[sel]]                                  # index in pos of each pair
-        lrow = li * B + self.e_beta[sel]
-        rows = (pos[:, None] * B + np.arange(B)[None, :]).reshape(-1)
-        vr = np.repeat(v, B)
-        cum = stroke.cumulative_work(self.t if every else self.t.rows(rows), vr)
-        K = cum.shape[1]
-        flat_cum = cum.reshape(-1)
-        c_e, r_e = self.e_c[sel], self.e_r[sel]
-        ve = v[li]
-        rec = tuple(a[sel] for a in self.e_rec)
-        s = self._rate(flat_cum[lrow * K + r_e] - flat_cum[lrow * K + c_e], r_e - c_e, ve,
-                       True, self._line_recovery(rec, ve, True, v))
-        # the first best of each position (pairs sorted by position): segment max, first index
-        n_e = s.size
-        starts = np.searchsorted(li, np.arange(m))
-        count = np.diff(np.append(starts, n_e))
-        has = count > 0
-        mx = np.full(m, -np.inf)
-        if n_e:
-            mx[has] = np.maximum.reduceat(s, starts[has])
-            first = np.minimum.reduceat(np.where(s == mx[li], np.arange(n_e), n_e), starts[has])
-        hit = np.zeros(m, bool)
-        k = np.zeros(m, dtype=np.intp)
-        if n_e:
-            hit[has] = np.isfinite(mx[has])
-            k[has] = first
-        # no scored pair: the first row and grid pair (an argmax over all -inf)
-        beta = np.where(hit, self.e_beta[sel][k], 0)
-        qq = np.where(hit, self.e_q[sel][k], 0)
-        score = np.where(hit, mx, -np.inf)
-        cum_best = cum.reshape(m, B, -1)[np.arange(m), beta]
-        return beta, qq, score, np.zeros(m, bool), cum_best
-
-    def _pair_recovery(self, rows, q, v, ok):
-        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v`` (inf where not
-        a pair, ``ok`` False: those are never scored); ``q`` None: every pair of the rows."""
-        def pick(a):
-            return a[rows] if q is None else np.take_along_axis(a[rows], q, 1)
-        if self.trec is not None:
-            return pick(self.trec)
-        return self._line_recovery(tuple(pick(a) for a in self.rec_fit), v[:, None], ok, v)
-
-    def _line_recovery(self, rec, vv, ok, v):
-        """Recovery times from the pairs' speed lines ``rec`` (T_0, T_1, v_lim) at speeds ``vv``
-        (broadcast; ``v`` the positions' speeds), or the fixed times ``rec = (T,)``."""
-        if len(rec) == 1:
-            return rec[0]
-        if v.max(initial=0.0) <= 0:       # from rest the score does not depend on the recovery
-            return np.zeros(np.broadcast_shapes(np.shape(ok), np.shape(vv), rec[0].shape))
-        t0, t1, v_lim = rec
-        rec = np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
-                       np.inf)
-        # a row at rest scores without its recovery whoever shares its batch (row by row: the
-        # same answer alone or in a batch)
-        return np.where(vv > 0, rec, 0.0)
-
-    def __call__(self, pos, v):
-        """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
-        self.calls += 1
-        full = self.calls == 1 or self.calls % FULL_EVERY == 0
-        beta, q, score, edge, cum = self._search(pos, v, full)
-        if edge.any():
-            e = np.flatnonzero(edge)
-            b2, q2, s2, _, c2 = self._search(pos[e], v[e], True)
-            beta[e], q[e], score[e], cum[e] = b2, q2, s2, c2
-        self.best[pos], self.pair[pos] = beta, q
-        rows = pos * self.B + beta
-        c0, r0 = self.c_i[rows, q], self.r_i[rows, q]
-        # +-1 coarse step around the best pair, at 1 node
-        sub = self.t.rows(rows)
-        c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
-        trec = recovery.pair_recovery(sub, c_i, r_i, v)
-        s = self._score(rows, v, cum, c_i, r_i, ok, trec)
-        j = np.argmax(s, 1)
-        m = np.arange(len(pos))
-        good = np.isfinite(s[m, j])
-        return beta, c_i[m, j], r_i[m, j] - c_i[m, j], good
 
 
 @dataclass(frozen=True)
@@ -375,7 +190,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
     n_push = np.zeros(P, dtype=int)
     time_s, x_m, v = np.zeros(P), np.zeros(P), np.zeros(P)
     alive = reach.copy()
-    decide = _Decisions(t, P, B)
+    decide = decisions.Decisions(t, P, B)
     trace = [(np.zeros(1), np.zeros(1), np.zeros(1), np.array(["push"]))] if keep_trace else None
     rows = [] if keep_trace else None
     prev = [None] * P                                     # last push: speed minus catch speed
@@ -420,7 +235,7 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
             t_rec = stroke.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
         else:
             t_rec = recovery.recovery_time_s(q_rel, q_cat, c) if c.recovery_rule != "dynamics" else \
-                _dynamic_recovery(t, pos * B + beta, ci, ci + n, v_rel, kw)
+                _dynamic_recovery(t.c, decide.chosen.take(keep), v_rel, kw)
         v_end, d_rec = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
         d_push = c.wheel_radius_m * theta
         n_push[pos] += 1
@@ -471,38 +286,31 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                 if not v[p] > 0:
                     reason[p], alive[p] = "stalled", False
     return _Race(t_s=np.where(reason == "", t_fin, np.inf), v_finish_m_s=v_fin, pushes=n_push,
-                 reason=reason, trace=trace, rows=rows)
+                 reason=reason, trace=trace, rows=_add_recovery_speeds(t, rows) if rows else rows)
 
 
-def _dynamic_recovery(t, rows, c_i, r_i, v_rel, kw, passes=2):
-    """The ``dynamics`` recovery time after a push: the hand is matched at the catch to the
-    chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
+def _dynamic_recovery(c, prep, v_rel, kw, passes=2):
+    """The ``dynamics`` recovery time after a push (``prep``: the pushes' speed-free recovery
+    terms, :func:`rcmodel.model.push.recovery.state_prepared`): the hand is matched at the catch
+    to the chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
     iterations from the release speed; the speed falls by ~1 % over a recovery)."""
-    prep = recovery.state_prepared(t, rows, c_i, r_i)
-    t_rec = recovery.prepared_recovery(t.c, prep, v_rel)
+    t_rec = recovery.prepared_recovery(c, prep, v_rel)
     for _ in range(passes - 1):
         v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
-        t_rec = recovery.prepared_recovery(t.c, prep, v_rel, v_end)
+        t_rec = recovery.prepared_recovery(c, prep, v_rel, v_end)
     return t_rec
 
 
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
     """One push's row (the first row of ``tr``), with its peak joint speeds [deg/s] in the push
     (|dq/ds| x the hand's speed over the fine points, as the cruise) and in the recovery after
-    it (:func:`rcmodel.model.push.recovery_speeds.recovery_joint_speeds`, the hand matched at the
-    next catch to the chair's speed at the recovery's end)."""
-    from rcmodel.model.push import recovery_speeds
-
+    it (added for all pushes at once by :func:`_add_recovery_speeds`)."""
     c = t.c
     a_c, a_r = t.alpha_deg[row, 2 * ci], t.alpha_deg[row, 2 * (ci + n)]
     work = c.arms * stroke.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
     j = 2 * int(n) + 1
     hand = recovery.hand_speed_m_s(c, tr.speed_m_s[0, :j])[:, None]
     push = np.rad2deg((np.abs(tr.sub.a[0, :j]) * hand).max(0))
-    v_c = stroke.coast(v_rel, t_rec if np.isfinite(t_rec) else 0.0, mass_kg=c.mass_kg, f0_N=c.f0_N,
-                       f2_N_s2_m2=c.f2_N_s2_m2)[0]
-    rec = np.rad2deg(recovery_speeds.recovery_joint_speeds(
-        t, [row], [ci], [ci + n], [v_rel], [v_c], [t_rec])[0])
     return {"push": k + 1, "t_catch_s": t0, "distance_catch_m": x0, "v_catch_m_s": v0,
             "v_release_m_s": float(v_rel), "v_mean_m_s": float(dist / (t_push + t_rec)),
             "catch_deg": float(a_c), "release_deg": float(a_r),
@@ -512,7 +320,27 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
             "hand_speed_catch_m_s": float(recovery.hand_speed_m_s(c, v0)),
             "work_J": float(work),
             **{f"peak_{name}_speed_deg_s": float(push[i]) for i, name in enumerate(stroke.JOINTS)},
-            **{f"recovery_{name}_speed_deg_s": float(rec[i]) for i, name in enumerate(stroke.JOINTS)}}
+            "_recovery": (row, ci, ci + n, float(v_rel), float(t_rec))}
+
+
+def _add_recovery_speeds(t, rows):
+    """Each push row's recovery peak joint speeds [deg/s]
+    (:func:`rcmodel.model.push.recovery_speeds.recovery_joint_speeds`, the hand matched at the
+    next catch to the chair's speed at the recovery's end), all pushes in one call."""
+    from rcmodel.model.push import recovery_speeds
+
+    if not rows:
+        return rows
+    c = t.c
+    row, c_i, r_i, v_rel, t_rec = (np.array(a) for a in zip(*(r.pop("_recovery") for r in rows),
+                                                            strict=True))
+    v_c = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), mass_kg=c.mass_kg,
+                       f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)[0]
+    rec = np.rad2deg(recovery_speeds.recovery_joint_speeds(t, row, c_i, r_i, v_rel, v_c, t_rec))
+    for r, speeds in zip(rows, rec, strict=True):
+        r.update({f"recovery_{name}_speed_deg_s": float(speeds[i])
+                  for i, name in enumerate(stroke.JOINTS)})
+    return rows
 
 
 def simulate(setup, params, pelvis_x_m=None, pelvis_y_m=None, distance_m=100.0, *,

@@ -1,0 +1,217 @@
+"""The push sprint's greedy decision at each catch: the torso row, the catch and the release.
+
+At the chair's speed v at the catch, the choice that maximises the rate of kinetic-energy gain
+over the coming cycle, estimated at constant speed v (:mod:`rcmodel.model.push.sprint`'s
+docstring gives the score and why),
+
+.. math:: \\max_{\\beta, c, r} \\frac{n W(c, r; v) - F_{res}(v) (R_{wheel} \\theta_{cr} + v T_{rec})}
+          {R_{wheel} \\theta_{cr} / v + T_{rec}},
+
+searched on the :data:`COARSE_NODES` grid of each torso row's reach window, then at 1 node around
+the best; between full searches (every :data:`FULL_EVERY` calls) only the rows within
++-:data:`BETA_WINDOW` and the grid pairs within +-:data:`PAIR_WINDOW` steps of the previous
+choice are scored. The rule is ours (an ASSUMPTION, :mod:`rcmodel.model.push.sprint`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rcmodel.model.push import recovery, stroke
+
+#: Catch and release grid step of the coarse decision [nodes = deg].
+COARSE_NODES = 4
+#: Torso rows scored around the previous best, and the period of a search over all of them.
+BETA_WINDOW = 2
+FULL_EVERY = 10
+#: Coarse grid steps around the previous catch and release scored between full searches.
+PAIR_WINDOW = 2
+
+
+class Decisions:
+    """The greedy choice of (torso row, catch node, push steps) for many positions at once.
+
+    ``t`` holds the terms of rows ``position * B + beta``. The catch and release are scored on the
+    :data:`COARSE_NODES` grid of the reach window, then at 1 node around the best
+    (:func:`rcmodel.model.push.stroke.choose_contact`'s pair grids). The recovery times of every
+    grid pair are computed once (``dynamics``: a line in the speed,
+    :func:`rcmodel.model.push.recovery.speed_line`).
+    Each call scores the torso rows within +-:data:`BETA_WINDOW` of a position's previous best
+    (all rows at the first call, every :data:`FULL_EVERY` calls, and again with all rows for a
+    position whose best lands on the edge of its window), so that the search costs a few rows per
+    position.
+    """
+
+    def __init__(self, t: stroke.PushTerms, n_pos: int, n_beta: int):
+        self.t, self.P, self.B = t, n_pos, n_beta
+        self.W = min(2 * BETA_WINDOW + 1, n_beta)
+        self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
+        dyn = t.c.recovery_rule == "dynamics"
+        self.trec = None if dyn else recovery.pair_recovery(t, self.c_i, self.r_i)
+        if dyn:
+            self.rec_fit = recovery.speed_line(t, self.c_i, self.r_i, self.ok)
+        self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
+        # the real pairs, in row then grid order (a full search scores only these: ~1/8 of the
+        # square grid of the batch's longest window)
+        self.e_row, self.e_q = np.nonzero(self.ok)
+        self.e_c, self.e_r = self.c_i[self.e_row, self.e_q], self.r_i[self.e_row, self.e_q]
+        self.e_pos, self.e_beta = np.divmod(self.e_row, n_beta)
+        self.e_rec = (self.trec[self.e_row, self.e_q],) if not dyn else \
+            tuple(a[self.e_row, self.e_q] for a in self.rec_fit)
+        self.best = np.zeros(n_pos, dtype=np.intp)
+        self.pair = np.zeros(n_pos, dtype=np.intp)
+        self.calls = 0
+        self.dyn = dyn
+        #: the last refinement's pairs, and the chosen pairs' speed-free recovery terms
+        self.fine_key, self.fine, self.chosen = None, None, None
+
+    def _score(self, rows, v, cum, c_i, r_i, ok, trec):
+        rr = np.arange(len(rows))[:, None]
+        return self._rate(cum[rr, r_i] - cum[rr, c_i], r_i - c_i, v[:, None], ok, trec)
+
+    def _rate(self, dcum, n, vv, ok, trec):
+        """The decision's score (module docstring) of pairs n nodes apart with one arm's work
+        ``dcum`` at speeds ``vv`` (broadcast)."""
+        c = self.t.c
+        work = c.arms * dcum
+        dist = c.wheel_radius_m * n * stroke.H_RAD
+        f = c.f0_N + c.f2_N_s2_m2 * vv * vv
+        with np.errstate(divide="ignore", invalid="ignore"):
+            gain = work - f * (dist + vv * trec)
+            rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
+        # from rest a push must gain energy; under way the best push is taken even where the
+        # constant-speed estimate says it no longer gains (the plateau of top speed: the race's
+        # own dynamics, not the estimate, decide whether the chair slows)
+        return np.where(ok & np.isfinite(gain) & ((gain > 0) | (vv > 0)), rate, -np.inf)
+
+    def _search(self, pos, v, full):
+        """Best (beta, coarse pair index, score) of positions ``pos`` at speeds ``v``.
+
+        ``full``: every torso row and every coarse pair; otherwise the rows around each
+        position's previous best and the pairs within +-:data:`PAIR_WINDOW` grid steps of its
+        previous catch and release.
+        """
+        if full:
+            return self._search_all(pos, v)
+        B, W = self.B, self.W
+        lo = np.clip(self.best[pos] - (W // 2), 0, B - W)
+        beta = lo[:, None] + np.arange(W)[None, :]                     # (m, W)
+        rows = (pos[:, None] * B + beta).reshape(-1)
+        vr = np.repeat(v, W)
+        cum = stroke.cumulative_work(self.t.rows(rows), vr)
+        G = self.G
+        a, b = np.divmod(np.repeat(self.pair[pos], W), G)
+        d = np.arange(-PAIR_WINDOW, PAIR_WINDOW + 1)
+        aa = np.clip(a[:, None, None] + d[None, :, None], 0, G - 1)
+        bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
+        q = (aa * G + bb).reshape(rows.size, -1)
+        take = np.take_along_axis
+        ok = take(self.ok[rows], q, 1)
+        s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
+                        ok, self._pair_recovery(rows, q, vr, ok))
+        s = s.reshape(len(pos), W, -1)
+        flat = s.reshape(len(pos), -1)
+        k = np.argmax(flat, 1)
+        w, j = np.divmod(k, s.shape[2])
+        m = np.arange(len(pos))
+        qq = q.reshape(len(pos), W, -1)[m, w, j]
+        edge = ((w == 0) & (lo > 0)) | ((w == W - 1) & (lo + W < B))
+        a0, b0 = np.divmod(self.pair[pos], G)         # the best pair on the window's inner edge
+        ab, bb = np.divmod(qq, G)
+        edge |= ((ab == a0 - PAIR_WINDOW) & (ab > 0)) | ((ab == a0 + PAIR_WINDOW) & (ab < G - 1))
+        edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
+        return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
+
+    def _search_all(self, pos, v):
+        """:meth:`_search` over every torso row and every real pair of positions ``pos``
+        (ascending), scored pair by pair (the flat list of :meth:`__init__`), the first best in
+        row then grid order (as an argmax over the rows' square grids would pick it)."""
+        B, m = self.B, len(pos)
+        every = m == self.P
+        inv = np.full(self.P, -1)
+        inv[pos] = np.arange(m)
+        sel = slice(None) if every else np.flatnonzero(inv[self.e_pos] >= 0)
+        li = inv[self.e_pos[sel]]                                  # index in pos of each pair
+        lrow = li * B + self.e_beta[sel]
+        rows = (pos[:, None] * B + np.arange(B)[None, :]).reshape(-1)
+        vr = np.repeat(v, B)
+        cum = stroke.cumulative_work(self.t if every else self.t.rows(rows), vr)
+        K = cum.shape[1]
+        flat_cum = cum.reshape(-1)
+        c_e, r_e = self.e_c[sel], self.e_r[sel]
+        ve = v[li]
+        rec = tuple(a[sel] for a in self.e_rec)
+        s = self._rate(flat_cum[lrow * K + r_e] - flat_cum[lrow * K + c_e], r_e - c_e, ve,
+                       True, self._line_recovery(rec, ve, True, v))
+        # the first best of each position (pairs sorted by position): segment max, first index
+        n_e = s.size
+        starts = np.searchsorted(li, np.arange(m))
+        count = np.diff(np.append(starts, n_e))
+        has = count > 0
+        mx = np.full(m, -np.inf)
+        if n_e:
+            mx[has] = np.maximum.reduceat(s, starts[has])
+            first = np.minimum.reduceat(np.where(s == mx[li], np.arange(n_e), n_e), starts[has])
+        hit = np.zeros(m, bool)
+        k = np.zeros(m, dtype=np.intp)
+        if n_e:
+            hit[has] = np.isfinite(mx[has])
+            k[has] = first
+        # no scored pair: the first row and grid pair (an argmax over all -inf)
+        beta = np.where(hit, self.e_beta[sel][k], 0)
+        qq = np.where(hit, self.e_q[sel][k], 0)
+        score = np.where(hit, mx, -np.inf)
+        cum_best = cum.reshape(m, B, -1)[np.arange(m), beta]
+        return beta, qq, score, np.zeros(m, bool), cum_best
+
+    def _pair_recovery(self, rows, q, v, ok):
+        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v`` (inf where not
+        a pair, ``ok`` False: those are never scored); ``q`` None: every pair of the rows."""
+        def pick(a):
+            return a[rows] if q is None else np.take_along_axis(a[rows], q, 1)
+        if self.trec is not None:
+            return pick(self.trec)
+        return self._line_recovery(tuple(pick(a) for a in self.rec_fit), v[:, None], ok, v)
+
+    def _line_recovery(self, rec, vv, ok, v):
+        """Recovery times from the pairs' speed lines ``rec`` (T_0, T_1, v_lim) at speeds ``vv``
+        (broadcast; ``v`` the positions' speeds), or the fixed times ``rec = (T,)``."""
+        if len(rec) == 1:
+            return rec[0]
+        if v.max(initial=0.0) <= 0:       # from rest the score does not depend on the recovery
+            return np.zeros(np.broadcast_shapes(np.shape(ok), np.shape(vv), rec[0].shape))
+        t0, t1, v_lim = rec
+        rec = np.where(ok & (vv <= v_lim), np.maximum(self.t.c.recovery_min_s, t0 + t1 * vv),
+                       np.inf)
+        # a row at rest scores without its recovery whoever shares its batch (row by row: the
+        # same answer alone or in a batch)
+        return np.where(vv > 0, rec, 0.0)
+
+    def __call__(self, pos, v):
+        """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
+        self.calls += 1
+        full = self.calls == 1 or self.calls % FULL_EVERY == 0
+        beta, q, score, edge, cum = self._search(pos, v, full)
+        if edge.any():
+            e = np.flatnonzero(edge)
+            b2, q2, s2, _, c2 = self._search(pos[e], v[e], True)
+            beta[e], q[e], score[e], cum[e] = b2, q2, s2, c2
+        self.best[pos], self.pair[pos] = beta, q
+        rows = pos * self.B + beta
+        c0, r0 = self.c_i[rows, q], self.r_i[rows, q]
+        # +-1 coarse step around the best pair, at 1 node (the same pairs as the previous push's
+        # when its rows and coarse pair are the same: their speed-free recovery terms kept)
+        key = (rows.tobytes(), c0.tobytes(), r0.tobytes())
+        if key != self.fine_key:
+            sub = self.t.rows(rows)
+            c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
+            prep = recovery.pair_prepared(sub, c_i, r_i) if self.dyn else None
+            self.fine_key, self.fine = key, (sub, c_i, r_i, ok, prep)
+        sub, c_i, r_i, ok, prep = self.fine
+        trec = recovery.pair_recovery(sub, c_i, r_i, v, prep=prep)
+        s = self._score(rows, v, cum, c_i, r_i, ok, trec)
+        j = np.argmax(s, 1)
+        m = np.arange(len(pos))
+        good = np.isfinite(s[m, j])
+        self.chosen = prep.take((m, j)) if self.dyn else None
+        return beta, c_i[m, j], r_i[m, j] - c_i[m, j], good
