@@ -223,3 +223,29 @@ def test_sprint_jobs_out_of_range_is_one_line(value, capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()[-1]
     assert "--jobs" in err and value in err and ("1 to 256" in err or "whole number" in err)
+
+
+def test_every_catch_is_matched(paper, monkeypatch):
+    """Guards a defect found in issue 23: scored at the catch speed alone, a push could carry the
+    chair past the fastest speed the arm can match at its catch, and the recovery's second pass
+    dropped the wait ((0, 150) mm: the first push released at 1.53 m/s, the catch matchable up to
+    about 0.6 m/s, recovery 0.23 s; 49 of 3270 pushes over a 100 mm pelvis grid). Every recovery
+    now ends at a chair speed the catch can match (the chair's coasting in closed form)."""
+    from rcmodel.model.push import recovery, stroke
+
+    setup, params = paper
+    seen = []
+    real = push_sprint._dynamic_recovery
+
+    def spy(c, prep, v_rel, kw, **k):
+        t_rec = real(c, prep, v_rel, kw, **k)
+        seen.append((c, prep, v_rel, t_rec, kw))
+        return t_rec
+
+    monkeypatch.setattr(push_sprint, "_dynamic_recovery", spy)
+    t = push_sprint.race_time(setup, params, np.array([0.0, 0.4, 0.5]), np.array([0.15, 0.4, 0.1]))
+    assert np.isfinite(t).all() and len(seen) > 50
+    for c, prep, v_rel, t_rec, kw in seen:
+        v_catch = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
+        limit = recovery.catch_limit_m_s(c.arm, prep) * c.wheel_radius_m / c.rim_radius_m
+        assert np.all(v_catch <= limit * (1 + 1e-9))

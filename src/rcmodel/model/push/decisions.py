@@ -11,6 +11,13 @@ searched on the :data:`COARSE_NODES` grid of each torso row's reach window, then
 the best; between full searches (every :data:`FULL_EVERY` calls) only the rows within
 +-:data:`BETA_WINDOW` and the grid pairs within +-:data:`PAIR_WINDOW` steps of the previous
 choice are scored. The rule is ours (an ASSUMPTION, :mod:`rcmodel.model.push.sprint`).
+
+A pair is admissible only if its catch can be matched (``catch_rule`` matched,
+:func:`rcmodel.model.push.recovery.catch_limit_m_s`) at the release speed the push will reach,
+estimated at constant speed, v_r^2 = v^2 + 2 (n W - F_res R_wheel theta_cr) / M: the hand comes
+back to the catch while the chair coasts down from v_r, so a catch matchable at v_r is matchable
+whenever the hand arrives. (Issue 23: scored at v alone, 49 of 3270 pushes over a 100 mm pelvis
+grid caught a rim faster than the arm could match, by up to 2.65 against 1.22 m/s.)
 """
 
 from __future__ import annotations
@@ -65,13 +72,15 @@ class Decisions:
         #: the last refinement's pairs, and the chosen pairs' speed-free recovery terms
         self.fine_key, self.fine, self.chosen = None, None, None
 
-    def _score(self, rows, v, cum, c_i, r_i, ok, trec):
+    def _score(self, rows, v, cum, c_i, r_i, ok, trec, v_lim=None):
         rr = np.arange(len(rows))[:, None]
-        return self._rate(cum[rr, r_i] - cum[rr, c_i], r_i - c_i, v[:, None], ok, trec)
+        return self._rate(cum[rr, r_i] - cum[rr, c_i], r_i - c_i, v[:, None], ok, trec, v_lim)
 
-    def _rate(self, dcum, n, vv, ok, trec):
+    def _rate(self, dcum, n, vv, ok, trec, v_lim=None):
         """The decision's score (module docstring) of pairs n nodes apart with one arm's work
-        ``dcum`` at speeds ``vv`` (broadcast)."""
+        ``dcum`` at speeds ``vv`` (broadcast); -inf where the pair is not admissible, among them
+        a catch the arm cannot match (``v_lim``, the fastest matchable chair speed) at the
+        release speed the push will reach, v_r^2 = v^2 + 2 (n W - F_res d) / M."""
         c = self.t.c
         work = c.arms * dcum
         dist = c.wheel_radius_m * n * stroke.H_RAD
@@ -79,6 +88,9 @@ class Decisions:
         with np.errstate(divide="ignore", invalid="ignore"):
             gain = work - f * (dist + vv * trec)
             rate = np.where(vv > 0, gain / (dist / np.maximum(vv, 1e-300) + trec), gain)
+        if v_lim is not None:     # the catch matched at the speed the push will reach
+            v_rel2 = vv * vv + 2.0 * (work - f * dist) / c.mass_kg
+            ok = ok & (v_rel2 <= v_lim * v_lim) & (v_lim >= 0)
         # from rest a push must gain energy; under way the best push is taken even where the
         # constant-speed estimate says it no longer gains (the plateau of top speed: the race's
         # own dynamics, not the estimate, decide whether the chair slows)
@@ -108,7 +120,8 @@ class Decisions:
         take = np.take_along_axis
         ok = take(self.ok[rows], q, 1)
         s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        ok, self._pair_recovery(rows, q, vr, ok))
+                        ok, self._pair_recovery(rows, q, vr, ok),
+                        take(self.rec_fit[2][rows], q, 1) if self.dyn else None)
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -142,7 +155,7 @@ class Decisions:
         ve = v[li]
         rec = tuple(a[sel] for a in self.e_rec)
         s = self._rate(flat_cum[lrow * K + r_e] - flat_cum[lrow * K + c_e], r_e - c_e, ve,
-                       True, self._line_recovery(rec, ve, True, v))
+                       True, self._line_recovery(rec, ve, True, v), rec[2] if self.dyn else None)
         # the first best of each position (pairs sorted by position): segment max, first index
         n_e = s.size
         starts = np.searchsorted(li, np.arange(m))
@@ -209,7 +222,11 @@ class Decisions:
             self.fine_key, self.fine = key, (sub, c_i, r_i, ok, prep)
         sub, c_i, r_i, ok, prep = self.fine
         trec = recovery.pair_recovery(sub, c_i, r_i, v, prep=prep)
-        s = self._score(rows, v, cum, c_i, r_i, ok, trec)
+        v_lim = None
+        if self.dyn:
+            v_lim = recovery.catch_limit_m_s(self.t.c.arm, prep) * (
+                self.t.c.wheel_radius_m / self.t.c.rim_radius_m)
+        s = self._score(rows, v, cum, c_i, r_i, ok, trec, v_lim)
         j = np.argmax(s, 1)
         m = np.arange(len(pos))
         good = np.isfinite(s[m, j])

@@ -34,8 +34,11 @@ with W the work of the best admissible hand force from the catch node c to the r
 theta_cr the rim's turn between them and T_rec the recovery time from the release pose back to the
 catch pose (catch and release on a 4 deg grid of the reach window, then +-3 deg at 1 deg). From
 rest (v = 0) the rate has no meaning and the first push is the one with the largest net work
-n W - F_res(0) R_wheel theta_cr. The search is local between full searches (the torso rows and the
-grid pairs around the previous push's choice; all of them at the first push, every
+n W - F_res(0) R_wheel theta_cr. A pair is admissible only if the arm can match its catch at the
+release speed the push will reach (constant-speed estimate; the recovery then waits, coasting,
+in the rare push where the estimate falls short), so that every catch is matched. The search is
+local between full searches (the torso rows and the grid pairs around the previous push's choice;
+all of them at the first push, every
 :data:`rcmodel.model.push.decisions.FULL_EVERY` pushes and whenever the best lies on the local
 window's edge, :class:`rcmodel.model.push.decisions.Decisions`), so it can miss a distant better
 choice between two full searches. The push itself is then integrated with the
@@ -64,7 +67,7 @@ import numpy as np
 from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
-from rcmodel.model.push import decisions, recovery, settings, stroke
+from rcmodel.model.push import coasting, decisions, recovery, settings, stroke
 from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
@@ -293,12 +296,18 @@ def _dynamic_recovery(c, prep, v_rel, kw, passes=2):
     """The ``dynamics`` recovery time after a push (``prep``: the pushes' speed-free recovery
     terms, :func:`rcmodel.model.push.recovery.state_prepared`): the hand is matched at the catch
     to the chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
-    iterations from the release speed; the speed falls by ~1 % over a recovery)."""
+    iterations from the release speed; the speed falls by ~1 % over a recovery), and never
+    shorter than the coasting down to the fastest speed the arm can match at that catch
+    (:func:`rcmodel.model.push.recovery.catch_limit_m_s`; the decision makes that wait rare,
+    :mod:`rcmodel.model.push.decisions`)."""
     t_rec = recovery.prepared_recovery(c, prep, v_rel)
     for _ in range(passes - 1):
         v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
         t_rec = recovery.prepared_recovery(c, prep, v_rel, v_end)
-    return t_rec
+    # the catch is matched: never before the chair has slowed to the fastest matchable speed
+    # (the passes alone can end below that wait: the second pass starts from the first's end)
+    v_lim = recovery.catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
+    return np.maximum(t_rec, coasting.coast_down_time(v_rel, v_lim, **kw))
 
 
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
