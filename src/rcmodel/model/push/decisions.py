@@ -69,8 +69,10 @@ class Decisions:
         self.pair = np.zeros(n_pos, dtype=np.intp)
         self.calls = 0
         self.dyn = dyn
-        #: the last refinement's pairs, and the chosen pairs' speed-free recovery terms
-        self.fine_key, self.fine, self.chosen = None, None, None
+        #: the last refinement's pairs; the chosen pairs' speed-free recovery terms and their
+        #: recovery lines (T_0, T_1, v_lim) in the speed
+        self.fine_key, self.fine, self.chosen, self.chosen_line = None, None, None, None
+        self.rows_key, self.rows_sub = None, None
 
     def _score(self, rows, v, cum, c_i, r_i, ok, trec, v_lim=None):
         rr = np.arange(len(rows))[:, None]
@@ -110,7 +112,7 @@ class Decisions:
         beta = lo[:, None] + np.arange(W)[None, :]                     # (m, W)
         rows = (pos[:, None] * B + beta).reshape(-1)
         vr = np.repeat(v, W)
-        cum = stroke.cumulative_work(self.t.rows(rows), vr)
+        cum = stroke.cumulative_work(self._rows(rows), vr)
         G = self.G
         a, b = np.divmod(np.repeat(self.pair[pos], W), G)
         d = np.arange(-PAIR_WINDOW, PAIR_WINDOW + 1)
@@ -134,6 +136,19 @@ class Decisions:
         edge |= ((ab == a0 - PAIR_WINDOW) & (ab > 0)) | ((ab == a0 + PAIR_WINDOW) & (ab < G - 1))
         edge |= ((bb == b0 - PAIR_WINDOW) & (bb > 0)) | ((bb == b0 + PAIR_WINDOW) & (bb < G - 1))
         return beta[m, w], qq, flat[m, k], edge, cum.reshape(len(pos), W, -1)[m, w]
+
+    def recovery_estimate(self, v_m_s, keep):
+        """The last chosen pairs' (those ``keep`` selects) recovery line at chair speeds
+        ``v_m_s``, T_0 + T_1 v, with the user's floor (the race's first estimate of a recovery)."""
+        t0, t1, _ = (a[keep] for a in self.chosen_line)
+        return np.maximum(self.t.c.recovery_min_s, t0 + t1 * np.asarray(v_m_s, float))
+
+    def _rows(self, rows):
+        """``t.rows(rows)``, kept while the local search asks for the same rows."""
+        key = rows.tobytes()
+        if key != self.rows_key:
+            self.rows_key, self.rows_sub = key, self.t.rows(rows)
+        return self.rows_sub
 
     def _search_all(self, pos, v):
         """:meth:`_search` over every torso row and every real pair of positions ``pos``
@@ -212,23 +227,27 @@ class Decisions:
         self.best[pos], self.pair[pos] = beta, q
         rows = pos * self.B + beta
         c0, r0 = self.c_i[rows, q], self.r_i[rows, q]
-        # +-1 coarse step around the best pair, at 1 node (the same pairs as the previous push's
-        # when its rows and coarse pair are the same: their speed-free recovery terms kept)
+        # +-1 coarse step around the best pair, at 1 node; the pairs' recovery as a line in the
+        # speed (as the coarse pairs', :func:`rcmodel.model.push.recovery.speed_line`), kept
+        # with their speed-free terms while the rows and the coarse pair stay the same
         key = (rows.tobytes(), c0.tobytes(), r0.tobytes())
         if key != self.fine_key:
             sub = self.t.rows(rows)
             c_i, r_i, ok = stroke.pairs(sub.n_nodes, 1, around=(c0, r0), half=COARSE_NODES - 1)
-            prep = recovery.pair_prepared(sub, c_i, r_i) if self.dyn else None
-            self.fine_key, self.fine = key, (sub, c_i, r_i, ok, prep)
-        sub, c_i, r_i, ok, prep = self.fine
-        trec = recovery.pair_recovery(sub, c_i, r_i, v, prep=prep)
-        v_lim = None
+            prep = line = None
+            if self.dyn:
+                prep = recovery.pair_prepared(sub, c_i, r_i)
+                line = recovery.speed_line(sub, c_i, r_i, ok)
+            self.fine_key, self.fine = key, (sub, c_i, r_i, ok, prep, line)
+        sub, c_i, r_i, ok, prep, line = self.fine
         if self.dyn:
-            v_lim = recovery.catch_limit_m_s(self.t.c.arm, prep) * (
-                self.t.c.wheel_radius_m / self.t.c.rim_radius_m)
+            trec, v_lim = self._line_recovery(line, v[:, None], ok, v), line[2]
+        else:
+            trec, v_lim = recovery.pair_recovery(sub, c_i, r_i, v), None
         s = self._score(rows, v, cum, c_i, r_i, ok, trec, v_lim)
         j = np.argmax(s, 1)
         m = np.arange(len(pos))
         good = np.isfinite(s[m, j])
         self.chosen = prep.take((m, j)) if self.dyn else None
+        self.chosen_line = tuple(a[m, j] for a in line) if self.dyn else None
         return beta, c_i[m, j], r_i[m, j] - c_i[m, j], good

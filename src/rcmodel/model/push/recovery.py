@@ -98,6 +98,22 @@ class Arm:
             out.append(float(u[np.argmax(f < 0.02)] if (f < 0.02).any() else u[-1]))
         return tuple(out)
 
+    @functools.cached_property
+    def speed_caps_by_direction(self):
+        """(flexion caps, extension caps) [rad/s], each (shoulder, elbow): :attr:`speed_caps`
+        as the per-joint arrays the approximation compares against."""
+        caps = self.speed_caps
+        return np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]])
+
+    @functools.cached_property
+    def velocity_factor_terms(self):
+        """Per direction k (0 flexion, 1 extension) the velocity factor's (b, c), each
+        (shoulder, elbow), of a separable torque model (None otherwise)."""
+        m = self.model
+        if not m.separable:
+            return None
+        return tuple((m.vf_b[np.array([k, 2 + k])], m.vf_c[np.array([k, 2 + k])]) for k in (0, 1))
+
 
 def _reference_angle(model, actuator):
     """An angle at which the torque model is strong (the velocity factor's reference)."""
@@ -361,9 +377,10 @@ def _concentric(arm, p: Prepared, k, speed):
     speeds ``speed`` (``S + (2,)``)."""
     model = arm.model
     w = arm.velocity_scale * speed
-    if model.separable:
-        act = np.array([k, 2 + k])
-        f = np.maximum(0.0, (1 + model.vf_b[act] * w) / (1 + model.vf_c[act] * w))
+    terms = arm.velocity_factor_terms
+    if terms is not None:
+        b, c = terms[k]
+        f = np.maximum(0.0, (1 + b * w) / (1 + c * w))
         return p.iso[..., k] * f
     return np.stack([model.torque(2 * j + k, p.qm[..., j], w[..., j]) for j in (0, 1)], -1)
 
@@ -378,8 +395,7 @@ def prepared_time(arm: Arm, p: Prepared, u0, u1, passes=2):
     ecc = handforce.ECCENTRIC_FACTOR
     e_pos = np.maximum((ecc * p.iso[..., 1] + g) / inert, floor)     # braking a flexion
     e_neg = np.maximum((ecc * p.iso[..., 0] - g) / inert, floor)     # braking an extension
-    caps = arm.speed_caps
-    cap_p, cap_n = np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]])
+    cap_p, cap_n = arm.speed_caps_by_direction
     hi, lo = np.maximum(v0, v1), np.minimum(v0, v1)
     # concentric segments: the velocity factor at half the segment's top speed (fixed point)
     top_pos, top_neg = np.maximum(hi, 0.0), np.maximum(-lo, 0.0)
@@ -481,19 +497,20 @@ def prepared_recovery(c, prep: Prepared, v_release_m_s, v_catch_m_s=None):
     """The ``dynamics`` recovery time [s] of :func:`state_prepared` cases at chair speeds ``v``
     at release and catch (default: the release speed), with the user's floor.
 
-    A catch faster than the arm can match (:func:`catch_limit_m_s`)
-    waits: the hand catches when the coasting chair has slowed to the fastest matchable speed,
-    T = max(T_arm, the coasting time down to it).
+    The catch is matched (``catch_rule`` matched), so the hand cannot catch before the coasting
+    chair has slowed to the fastest speed the arm can match there (:func:`catch_limit_m_s`,
+    v_lim): T = max(T_arm(v_r, min(v_c, v_lim)), the coasting time from v_r down to v_lim (0 when
+    v_r <= v_lim)). (A caller iterating on v_c, as the sprint does, may pass a v_c below v_lim
+    while v_r is above it: the wait still holds.)
     """
     v_r = np.asarray(v_release_m_s, float)
     v_c = v_r if v_catch_m_s is None else np.asarray(v_catch_m_s, float)
     k = c.rim_radius_m / c.wheel_radius_m
     v_lim = catch_limit_m_s(c.arm, prep) / k
-    wait = v_c > v_lim
-    v_c = np.where(wait, v_lim, v_c)
+    v_c = np.minimum(v_c, v_lim)
     t = prepared_time(c.arm, prep, hand_speed_m_s(c, v_r), hand_speed_m_s(c, v_c))
-    t_wait = coast_down_time(v_r, v_c, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
-    return np.maximum(c.recovery_min_s, np.where(wait, np.maximum(t, t_wait), t))
+    t_wait = coast_down_time(v_r, v_lim, mass_kg=c.mass_kg, f0_N=c.f0_N, f2_N_s2_m2=c.f2_N_s2_m2)
+    return np.maximum(c.recovery_min_s, np.maximum(t, t_wait))
 
 
 

@@ -67,7 +67,7 @@ import numpy as np
 from rcmodel.errors import REASONS, InputError
 from rcmodel.model import race, search
 from rcmodel.model.body import kinematics
-from rcmodel.model.push import coasting, decisions, recovery, settings, stroke
+from rcmodel.model.push import decisions, recovery, settings, stroke
 from rcmodel.model.push.recovery import CATCH_RULES
 
 #: At least this many samples per recovery in the trace (each push adds its fine points), and
@@ -238,7 +238,8 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
             t_rec = stroke.coast_time(v_rel, c.wheel_radius_m * (2 * np.pi - theta), **kw)
         else:
             t_rec = recovery.recovery_time_s(q_rel, q_cat, c) if c.recovery_rule != "dynamics" else \
-                _dynamic_recovery(t.c, decide.chosen.take(keep), v_rel, kw)
+                _dynamic_recovery(t.c, decide.chosen.take(keep), v_rel, kw,
+                                  decide.recovery_estimate(v_rel, keep))
         v_end, d_rec = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)
         d_push = c.wheel_radius_m * theta
         n_push[pos] += 1
@@ -292,22 +293,20 @@ def _race(setup, params, px, py, L, rule, *, keep_trace=False) -> _Race:
                  reason=reason, trace=trace, rows=_add_recovery_speeds(t, rows) if rows else rows)
 
 
-def _dynamic_recovery(c, prep, v_rel, kw, passes=2):
+def _dynamic_recovery(c, prep, v_rel, kw, guess_s):
     """The ``dynamics`` recovery time after a push (``prep``: the pushes' speed-free recovery
-    terms, :func:`rcmodel.model.push.recovery.state_prepared`): the hand is matched at the catch
-    to the chair's speed then, which the recovery's own coasting sets (a fixed point, ``passes``
-    iterations from the release speed; the speed falls by ~1 % over a recovery), and never
-    shorter than the coasting down to the fastest speed the arm can match at that catch
-    (:func:`rcmodel.model.push.recovery.catch_limit_m_s`; the decision makes that wait rare,
-    :mod:`rcmodel.model.push.decisions`)."""
-    t_rec = recovery.prepared_recovery(c, prep, v_rel)
-    for _ in range(passes - 1):
-        v_end = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
-        t_rec = recovery.prepared_recovery(c, prep, v_rel, v_end)
-    # the catch is matched: never before the chair has slowed to the fastest matchable speed
-    # (the passes alone can end below that wait: the second pass starts from the first's end)
-    v_lim = recovery.catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
-    return np.maximum(t_rec, coasting.coast_down_time(v_rel, v_lim, **kw))
+    terms, :func:`rcmodel.model.push.recovery.state_prepared`).
+
+    The hand is matched at the catch to the chair's speed then, which the recovery's own coasting
+    sets: a fixed point T = T_arm(v_r, v_c(T)), taken in one pass from the decision's estimate
+    ``guess_s`` of this recovery (at the catch speed, :class:`rcmodel.model.push.decisions.
+    Decisions`): v_c = coast(v_r, guess), T = T_arm(v_r, v_c). On three races (pelvis (100, 50),
+    (500, 30), (300, 300) mm) that is within 3e-4 of the converged fixed point (two passes from
+    v_c = v_r: 1e-5, at a third of a race's time); the speed falls by ~1 % over a recovery. The
+    decision makes a wait rare (:mod:`rcmodel.model.push.decisions`).
+    """
+    v_end = stroke.coast(v_rel, np.where(np.isfinite(guess_s), guess_s, 0.0), **kw)[0]
+    return recovery.prepared_recovery(c, prep, v_rel, v_end)
 
 
 def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist, tr):
@@ -316,7 +315,11 @@ def _push_row(k, t, row, beta_deg, ci, n, t0, x0, v0, v_rel, t_push, t_rec, dist
     it (added for all pushes at once by :func:`_add_recovery_speeds`)."""
     c = t.c
     a_c, a_r = t.alpha_deg[row, 2 * ci], t.alpha_deg[row, 2 * (ci + n)]
-    work = c.arms * stroke.simpson(tr.hand.f_t_N[:1] * c.rim_radius_m, tr.n_steps[:1])[0]
+    # the hands' work from the push's own energy equation, W = dE_kin + R_wheel int F_res dtheta
+    # (the integrator's: n F_t R_rim = dE/dtheta + F_res R_wheel)
+    vv = tr.speed_m_s[:1]
+    resist = c.wheel_radius_m * stroke.simpson(c.f0_N + c.f2_N_s2_m2 * vv * vv, tr.n_steps[:1])[0]
+    work = 0.5 * c.mass_kg * (v_rel * v_rel - v0 * v0) + resist
     j = 2 * int(n) + 1
     hand = recovery.hand_speed_m_s(c, tr.speed_m_s[0, :j])[:, None]
     push = np.rad2deg((np.abs(tr.sub.a[0, :j]) * hand).max(0))
