@@ -237,8 +237,8 @@ def test_every_catch_is_matched(paper, monkeypatch):
     seen = []
     real = push_sprint._dynamic_recovery
 
-    def spy(c, prep, v_rel, kw, **k):
-        t_rec = real(c, prep, v_rel, kw, **k)
+    def spy(c, prep, v_rel, kw, *k):
+        t_rec = real(c, prep, v_rel, kw, *k)
         seen.append((c, prep, v_rel, t_rec, kw))
         return t_rec
 
