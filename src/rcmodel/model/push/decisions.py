@@ -55,16 +55,21 @@ class Decisions:
         self.c_i, self.r_i, self.ok = stroke.pairs(t.n_nodes, COARSE_NODES)
         dyn = t.c.recovery_rule == "dynamics"
         self.trec = None if dyn else recovery.pair_recovery(t, self.c_i, self.r_i)
-        if dyn:
-            self.rec_fit = recovery.speed_line(t, self.c_i, self.r_i, self.ok)
         self.G = int(round(np.sqrt(self.c_i.shape[1])))              # grid nodes per side
         # the real pairs, in row then grid order (a full search scores only these: ~1/8 of the
-        # square grid of the batch's longest window)
+        # square grid of the batch's longest window), and each grid pair's index among them
         self.e_row, self.e_q = np.nonzero(self.ok)
         self.e_c, self.e_r = self.c_i[self.e_row, self.e_q], self.r_i[self.e_row, self.e_q]
         self.e_pos, self.e_beta = np.divmod(self.e_row, n_beta)
-        self.e_rec = (self.trec[self.e_row, self.e_q],) if not dyn else \
-            tuple(a[self.e_row, self.e_q] for a in self.rec_fit)
+        self.e_start = np.searchsorted(self.e_pos, np.arange(n_pos + 1))
+        self.e_id = np.full(self.ok.shape, -1, dtype=np.intp)
+        self.e_id[self.e_row, self.e_q] = np.arange(self.e_row.size)
+        if dyn:   # the recovery lines, computed when a search first needs them (:meth:`_lines`)
+            n = self.e_row.size
+            self.e_lim = recovery.pair_limits_m_s(t, self.e_row, self.e_c)
+            self.e_t0, self.e_t1, self.e_done = np.empty(n), np.empty(n), np.zeros(n, bool)
+        else:
+            self.e_fixed = self.trec[self.e_row, self.e_q]
         self.best = np.zeros(n_pos, dtype=np.intp)
         self.pair = np.zeros(n_pos, dtype=np.intp)
         self.calls = 0
@@ -121,9 +126,9 @@ class Decisions:
         q = (aa * G + bb).reshape(rows.size, -1)
         take = np.take_along_axis
         ok = take(self.ok[rows], q, 1)
+        trec, v_lim = self._pair_recovery(rows, q, vr, ok)
         s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        ok, self._pair_recovery(rows, q, vr, ok),
-                        take(self.rec_fit[2][rows], q, 1) if self.dyn else None)
+                        ok, trec, v_lim)
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -143,6 +148,15 @@ class Decisions:
         t0, t1, _ = (a[keep] for a in self.chosen_line)
         return np.maximum(self.t.c.recovery_min_s, t0 + t1 * np.asarray(v_m_s, float))
 
+    def _lines(self, ids):
+        """(T_0, T_1, v_lim) of the real pairs ``ids`` (:func:`rcmodel.model.push.recovery.
+        pair_lines`), each computed once, when first asked."""
+        new = np.unique(ids[~self.e_done[ids]])
+        if new.size:
+            t0, t1, _ = recovery.pair_lines(self.t, self.e_row[new], self.e_c[new], self.e_r[new])
+            self.e_t0[new], self.e_t1[new], self.e_done[new] = t0, t1, True
+        return self.e_t0[ids], self.e_t1[ids], self.e_lim[ids]
+
     def _rows(self, rows):
         """``t.rows(rows)``, kept while the local search asks for the same rows."""
         key = rows.tobytes()
@@ -150,16 +164,24 @@ class Decisions:
             self.rows_key, self.rows_sub = key, self.t.rows(rows)
         return self.rows_sub
 
-    def _search_all(self, pos, v):
+    def _search_all(self, pos, v, seed=None):
         """:meth:`_search` over every torso row and every real pair of positions ``pos``
         (ascending), scored pair by pair (the flat list of :meth:`__init__`), the first best in
-        row then grid order (as an argmax over the rows' square grids would pick it)."""
+        row then grid order (as an argmax over the rows' square grids would pick it).
+
+        ``seed`` (per position, or None): a score the best is known to reach (the local search's
+        best). A pair is scored only where it can beat it: with W > 0 the score falls as the
+        recovery lengthens, so the score without a recovery, (n W - F_res d) v / d, bounds it;
+        with W <= 0 it stays below -F_res v. The pairs it cannot beat are not scored (their
+        recovery lines not computed): the same best as scoring every pair.
+        """
         B, m = self.B, len(pos)
         every = m == self.P
-        inv = np.full(self.P, -1)
-        inv[pos] = np.arange(m)
-        sel = slice(None) if every else np.flatnonzero(inv[self.e_pos] >= 0)
-        li = inv[self.e_pos[sel]]                                  # index in pos of each pair
+        # each position's pairs are one run of the flat list
+        first, count = self.e_start[pos], self.e_start[pos + 1] - self.e_start[pos]
+        offset = np.cumsum(count) - count
+        li = np.repeat(np.arange(m), count)                        # index in pos of each pair
+        sel = slice(None) if every else np.arange(li.size) + np.repeat(first - offset, count)
         lrow = li * B + self.e_beta[sel]
         rows = (pos[:, None] * B + np.arange(B)[None, :]).reshape(-1)
         vr = np.repeat(v, B)
@@ -168,13 +190,35 @@ class Decisions:
         flat_cum = cum.reshape(-1)
         c_e, r_e = self.e_c[sel], self.e_r[sel]
         ve = v[li]
-        rec = tuple(a[sel] for a in self.e_rec)
-        s = self._rate(flat_cum[lrow * K + r_e] - flat_cum[lrow * K + c_e], r_e - c_e, ve,
-                       True, self._line_recovery(rec, ve, True, v), rec[2] if self.dyn else None)
+        dcum = flat_cum[lrow * K + r_e] - flat_cum[lrow * K + c_e]
+        n_nodes = r_e - c_e
+        if not self.dyn:
+            s = self._rate(dcum, n_nodes, ve, True, self.e_fixed[sel])
+        elif v.max(initial=0.0) <= 0:      # from rest: no recovery in the score, no line needed
+            s = self._rate(dcum, n_nodes, ve, True, 0.0, self.e_lim[sel])
+        else:
+            ids = np.arange(self.e_row.size)[sel]
+            c = self.t.c
+            work = c.arms * dcum
+            dist = c.wheel_radius_m * n_nodes * stroke.H_RAD
+            f = c.f0_N + c.f2_N_s2_m2 * ve * ve
+            lim = self.e_lim[ids]
+            v_rel2 = ve * ve + 2.0 * (work - f * dist) / c.mass_kg
+            need = (ve <= lim) & (v_rel2 <= lim * lim) & (lim >= 0)
+            if seed is not None:
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    bound = np.where(work > 0, (work - f * dist) * ve / dist, -f * ve)
+                floor = seed[li]
+                need &= ~(bound < floor - (1e-9 * np.abs(floor) + 1e-12))
+            k = np.flatnonzero(need)
+            s = np.full(ids.size, -np.inf)
+            if k.size:
+                t0, t1, lm = self._lines(ids[k])
+                trec = self._line_recovery((t0, t1, lm), ve[k], True, v)
+                s[k] = self._rate(dcum[k], n_nodes[k], ve[k], True, trec, lm)
         # the first best of each position (pairs sorted by position): segment max, first index
         n_e = s.size
-        starts = np.searchsorted(li, np.arange(m))
-        count = np.diff(np.append(starts, n_e))
+        starts = offset
         has = count > 0
         mx = np.full(m, -np.inf)
         if n_e:
@@ -193,13 +237,16 @@ class Decisions:
         return beta, qq, score, np.zeros(m, bool), cum_best
 
     def _pair_recovery(self, rows, q, v, ok):
-        """Recovery times of the grid pairs ``q`` of rows ``rows`` at speeds ``v`` (inf where not
-        a pair, ``ok`` False: those are never scored); ``q`` None: every pair of the rows."""
-        def pick(a):
-            return a[rows] if q is None else np.take_along_axis(a[rows], q, 1)
+        """Recovery times and fastest matchable speeds (None: no such limit) of the grid pairs
+        ``q`` of rows ``rows`` at speeds ``v`` (inf, -inf where not a pair, ``ok`` False: those
+        are never scored)."""
         if self.trec is not None:
-            return pick(self.trec)
-        return self._line_recovery(tuple(pick(a) for a in self.rec_fit), v[:, None], ok, v)
+            return np.take_along_axis(self.trec[rows], q, 1), None
+        ids = np.take_along_axis(self.e_id[rows], q, 1)
+        t0, t1, lim = np.full(q.shape, np.inf), np.zeros(q.shape), np.full(q.shape, -np.inf)
+        if ok.any():
+            t0[ok], t1[ok], lim[ok] = self._lines(ids[ok])
+        return self._line_recovery((t0, t1, lim), v[:, None], ok, v), lim
 
     def _line_recovery(self, rec, vv, ok, v):
         """Recovery times from the pairs' speed lines ``rec`` (T_0, T_1, v_lim) at speeds ``vv``
@@ -218,11 +265,15 @@ class Decisions:
     def __call__(self, pos, v):
         """(beta, catch node, steps, ok) per position of ``pos`` at catch speeds ``v``."""
         self.calls += 1
-        full = self.calls == 1 or self.calls % FULL_EVERY == 0
-        beta, q, score, edge, cum = self._search(pos, v, full)
+        if self.calls == 1:
+            beta, q, score, edge, cum = self._search_all(pos, v)
+        else:
+            beta, q, score, edge, cum = self._search(pos, v, False)
+            if self.calls % FULL_EVERY == 0:   # every row and pair; the local best a known score
+                beta, q, score, edge, cum = self._search_all(pos, v, score)
         if edge.any():
             e = np.flatnonzero(edge)
-            b2, q2, s2, _, c2 = self._search(pos[e], v[e], True)
+            b2, q2, s2, _, c2 = self._search_all(pos[e], v[e], score[e])
             beta[e], q[e], score[e], cum[e] = b2, q2, s2, c2
         self.best[pos], self.pair[pos] = beta, q
         rows = pos * self.B + beta

@@ -417,10 +417,15 @@ def catch_limit_m_s(arm: Arm, p: Prepared):
     """The fastest hand speed [m/s] at which the catch of :func:`prepare`'d cases can be matched:
     every joint's catch speed a_1 u within its cap (:attr:`Arm.speed_caps`, flexion for a_1 > 0,
     extension for a_1 < 0)."""
-    caps = arm.speed_caps
-    cap = np.where(p.a1 >= 0, np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]]))
+    return rate_limit_m_s(arm, p.a1)
+
+
+def rate_limit_m_s(arm: Arm, a1):
+    """:func:`catch_limit_m_s` from the catch's joint rates ``a1`` = dq/ds (``S + (2,)``) [rad/m]."""
+    cap_p, cap_n = arm.speed_caps_by_direction
+    cap = np.where(a1 >= 0, cap_p, cap_n)
     with np.errstate(divide="ignore"):
-        return (cap / np.abs(p.a1)).min(-1)
+        return (cap / np.abs(a1)).min(-1)
 
 
 def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
@@ -535,22 +540,41 @@ def speed_line(t, c_i, r_i, ok):
     T_0 + T_1 v through its values at :data:`FIT_SPEEDS_M_S` (below the pair's fastest matchable
     catch speed v_lim: there at 95 % of v_lim and half of that; inf above v_lim), for the searches
     over many candidate pairs (the sprint's decisions, the cruise's coarse scan; the chosen pair's
-    own recovery is then computed in full). ``t``: push terms, pairs (P, Q), ``ok`` their mask."""
-    c = t.c
+    own recovery is then computed in full). ``t``: push terms, pairs (P, Q), ``ok`` their mask;
+    :func:`pair_lines` for a flat list of pairs."""
     i, j = np.nonzero(ok)                                  # the real pairs only
     t0, t1, lim = np.full(ok.shape, np.inf), np.zeros(ok.shape), np.full(ok.shape, -np.inf)
-    for a in range(0, i.size, LINE_CHUNK):      # in blocks that stay in the cache (same values)
-        ii, jj = i[a:a + LINE_CHUNK], j[a:a + LINE_CHUNK]
-        prep = state_prepared(t, ii, c_i[ii, jj], r_i[ii, jj])
+    t0[i, j], t1[i, j], lim[i, j] = pair_lines(t, i, c_i[i, j], r_i[i, j])
+    return t0, t1, lim
+
+
+def pair_lines(t, rows, c_i, r_i):
+    """:func:`speed_line`'s (T_0, T_1, v_lim) of flat pairs: rows ``rows`` of ``t``, catch nodes
+    ``c_i``, release nodes ``r_i`` (1-D), in blocks of :data:`LINE_CHUNK` (the same values in any
+    grouping: every operation is element by element)."""
+    c = t.c
+    n = np.size(rows)
+    t0, t1, lim = np.empty(n), np.empty(n), np.empty(n)
+    for a in range(0, n, LINE_CHUNK):           # in blocks that stay in the cache
+        s = slice(a, a + LINE_CHUNK)
+        prep = state_prepared(t, rows[s], c_i[s], r_i[s])
         v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
         v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
         v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
-        t_a, t_b = (prepared_time(c.arm, prep, hand_speed_m_s(c, v),
-                                  hand_speed_m_s(c, v)) for v in (v_a, v_b))
+        u = hand_speed_m_s(c, np.stack([v_a, v_b]))             # both speeds in one call
+        t_a, t_b = prepared_time(c.arm, prep, u, u)
         with np.errstate(invalid="ignore", divide="ignore"):
             slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
-        t0[ii, jj], t1[ii, jj], lim[ii, jj] = t_a - slope * v_a, slope, v_lim
+        t0[s], t1[s], lim[s] = t_a - slope * v_a, slope, v_lim
     return t0, t1, lim
+
+
+def pair_limits_m_s(t, rows, c_i):
+    """The fastest matchable chair speed [m/s] at catch nodes ``c_i`` of rows ``rows`` (flat):
+    :func:`catch_limit_m_s` from the push terms' joint rates alone (no other recovery term)."""
+    c = t.c
+    return rate_limit_m_s(c.arm, t.a[rows, 2 * np.asarray(c_i)]) * (
+        c.wheel_radius_m / c.rim_radius_m)
 
 
 def pair_recovery(t, c_i, r_i, v_m_s=None, *, prep=None):

@@ -493,15 +493,24 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
     key = race.time_key(distance_m)
     stages = iter(("coarse grid", "fine grid"))
 
+    raced = {}            # a race's time is its own (batch-independent): each position once
+
     def objective(xx_mm, yy_mm):
+        xx_mm, yy_mm = np.broadcast_arrays(np.asarray(xx_mm, float), np.asarray(yy_mm, float))
+        keys = list(zip(xx_mm.reshape(-1).tolist(), yy_mm.reshape(-1).tolist(), strict=True))
+        new = [i for i, k in enumerate(keys) if k not in raced]
         tell = None
-        if progress is not None and np.size(xx_mm) > 1:
+        if progress is not None and len(new) > 1:
             stage = next(stages, "grid")
 
             def tell(done, total):
                 progress(stage, done, total)
-        return race_time(setup, params, xx_mm / 1000, yy_mm / 1000, distance_m,
-                         torso_rule=torso_rule, progress=tell, jobs=jobs)
+        if new:
+            px, py = (np.array([keys[i][j] for i in new]) / 1000 for j in (0, 1))
+            times = race_time(setup, params, px, py, distance_m, torso_rule=torso_rule,
+                              progress=tell, jobs=jobs)
+            raced.update(zip((keys[i] for i in new), times.tolist(), strict=True))
+        return np.array([raced[k] for k in keys]).reshape(xx_mm.shape)
 
     r = search.coarse_to_fine(objective, x_mm, y_mm, steps_mm, maximise=False, refine=refine)
 
