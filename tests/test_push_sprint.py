@@ -249,3 +249,18 @@ def test_every_catch_is_matched(paper, monkeypatch):
         v_catch = stroke.coast(v_rel, np.where(np.isfinite(t_rec), t_rec, 0.0), **kw)[0]
         limit = recovery.catch_limit_m_s(c.arm, prep) * c.wheel_radius_m / c.rim_radius_m
         assert np.all(v_catch <= limit * (1 + 1e-9))
+
+
+def test_the_full_search_bound_changes_no_answer(paper, monkeypatch):
+    """A full decision search skips the pairs whose score without a recovery cannot beat the
+    local search's best (:meth:`Decisions._search_all`): the races are the same, bit for bit, as
+    when every pair is scored."""
+    from rcmodel.model.push import decisions
+
+    setup, params = paper
+    xs, ys = np.array([0.45, 0.1, 0.3, 0.5]), np.array([0.1, 0.05, 0.3, 0.0])
+    bounded = push_sprint.race_time(setup, params, xs, ys)
+    real = decisions.Decisions._search_all
+    monkeypatch.setattr(decisions.Decisions, "_search_all",
+                        lambda self, pos, v, seed=None: real(self, pos, v, None))
+    np.testing.assert_array_equal(push_sprint.race_time(setup, params, xs, ys), bounded)
