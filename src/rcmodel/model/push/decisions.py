@@ -124,11 +124,11 @@ class Decisions:
         aa = np.clip(a[:, None, None] + d[None, :, None], 0, G - 1)
         bb = np.clip(b[:, None, None] + d[None, None, :], 0, G - 1)
         q = (aa * G + bb).reshape(rows.size, -1)
-        take = np.take_along_axis
-        ok = take(self.ok[rows], q, 1)
-        trec, v_lim = self._pair_recovery(rows, q, vr, ok)
-        s = self._score(rows, vr, cum, take(self.c_i[rows], q, 1), take(self.r_i[rows], q, 1),
-                        ok, trec, v_lim)
+        flat_q = rows[:, None] * self.ok.shape[1] + q        # the pairs' places in the grids
+        ok = self.ok.reshape(-1)[flat_q]
+        trec, v_lim = self._pair_recovery(rows, q, flat_q, vr, ok)
+        s = self._score(rows, vr, cum, self.c_i.reshape(-1)[flat_q],
+                        self.r_i.reshape(-1)[flat_q], ok, trec, v_lim)
         s = s.reshape(len(pos), W, -1)
         flat = s.reshape(len(pos), -1)
         k = np.argmax(flat, 1)
@@ -236,13 +236,13 @@ class Decisions:
         cum_best = cum.reshape(m, B, -1)[np.arange(m), beta]
         return beta, qq, score, np.zeros(m, bool), cum_best
 
-    def _pair_recovery(self, rows, q, v, ok):
+    def _pair_recovery(self, rows, q, flat_q, v, ok):
         """Recovery times and fastest matchable speeds (None: no such limit) of the grid pairs
-        ``q`` of rows ``rows`` at speeds ``v`` (inf, -inf where not a pair, ``ok`` False: those
-        are never scored)."""
+        ``q`` (``flat_q`` their places in the flattened grids) of rows ``rows`` at speeds ``v``
+        (inf, -inf where not a pair, ``ok`` False: those are never scored)."""
         if self.trec is not None:
-            return np.take_along_axis(self.trec[rows], q, 1), None
-        ids = np.take_along_axis(self.e_id[rows], q, 1)
+            return self.trec.reshape(-1)[flat_q], None
+        ids = self.e_id.reshape(-1)[flat_q]
         t0, t1, lim = np.full(q.shape, np.inf), np.zeros(q.shape), np.full(q.shape, -np.inf)
         if ok.any():
             t0[ok], t1[ok], lim[ok] = self._lines(ids[ok])
