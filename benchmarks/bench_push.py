@@ -16,10 +16,13 @@ timed in the same run:
 * ``rcmodel sprint --model push --optimise`` (issue 23: 45.7 s and 3.0 GB before) <= 10 s and
   <= 1 GB peak memory, timed as a child process (printed also as a multiple of one race).
 
-Last figures (issue 23, 2026-12-22, a shared 2-core machine at load 3-4.5): cycle 17 ms, map
-4.2-7.2 s, race 284 ms (target missed; 281 ms before the full-search and speed-line changes),
-optimise 45-48 s (target missed; 49.6 s before; the same search in one process, old code against
-new back to back: 48.1 -> 39.9 s), peak memory 302 MB (582 MB before).
+Last figures (issue 23, 2026-12-22, second session; a shared 2-core machine whose speed varies by
+about 1.5x from one minute to the next: the calibration line prints a tiny-array ufunc, 1.0-2.1
+us): cycle 22-35 ms (17 ms before the recovery's peak joint speeds), map 2.7-3.8 s, race
+188-210 ms (284 ms at the first session's end: the decisions' full search over the real pairs
+only, exact bounds and lazy recovery lines, the refinement on lines, a one-pass recovery),
+optimise 9.2-10.2 s on 2 processes (40-48 s before; 17.7 s in one process), peak memory 240 MB
+per process, 520-560 MB summed over the command's processes (302 MB in one process before).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
@@ -110,18 +113,57 @@ def reference_push(setup, params, x_m, y_m, catch_alpha_deg, arc_deg, v0_m_s, to
     return x1, t_push
 
 
+def _tree_rss_b(pid):
+    """Resident memory [bytes] of process ``pid`` and all its descendants (Linux /proc: each
+    task's ``children`` list, then each process's VmRSS)."""
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            status = Path(f"/proc/{p}/status").read_text()
+            for task in Path(f"/proc/{p}/task").iterdir():
+                todo += [int(c) for c in (task / "children").read_text().split()]
+        except OSError:
+            continue
+        for line in status.splitlines():
+            if line.startswith("VmRSS:"):
+                total += int(line.split()[1]) * 1024
+    return total
+
+
 def optimise_command():
-    """Wall time [s] and peak resident memory [bytes] of ``rcmodel sprint --model push
-    --optimise --json`` in a child process (its progress lines go to stderr, discarded)."""
+    """Wall time [s], peak resident memory of the largest process and peak of the process tree's
+    sum [bytes] of ``rcmodel sprint --model push --optimise --json`` in a child process (its
+    worker processes included; progress lines on stderr discarded; the sum sampled every 0.1 s,
+    a block of races lasting about 0.5 s)."""
     import resource
     import subprocess
 
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "rcmodel.apps.cli", "sprint", "--model", "push",
-                    "--optimise", "--json"], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen([sys.executable, "-m", "rcmodel.apps.cli", "sprint", "--model", "push",
+                             "--optimise", "--json"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    tree = 0
+    while proc.poll() is None:
+        tree = max(tree, _tree_rss_b(proc.pid))
+        time.sleep(0.1)
     wall = time.perf_counter() - t0
-    return wall, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+    if proc.returncode:
+        raise SystemExit(f"rcmodel sprint --optimise failed (exit {proc.returncode})")
+    return wall, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024, tree
+
+
+def _calibration_us():
+    """The machine's speed now: the best of 5 x 20000 ``np.maximum`` calls on a 2-element array
+    [us each] (the push sprint's races are bound by such calls)."""
+    x = np.ones(2)
+    best = np.inf
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(20000):
+            np.maximum(x, 0.5)
+        best = min(best, (time.perf_counter() - t0) / 20000 * 1e6)
+    return best
 
 
 def main() -> int:
@@ -168,14 +210,16 @@ def main() -> int:
           f"{t_rref / t_race:.0f}x; t_100m {t_m:.4f} vs {t_r:.4f} s")
     ok &= t_race <= TARGETS_S["race"] and abs(t_m - t_r) < 1e-3
     # --- the sprint's pelvis search, as a user runs it ---------------------------------------
-    t_opt, rss = optimise_command()
+    t_opt, rss, tree = optimise_command()
     print(f"rcmodel sprint --model push --optimise: {t_opt:.1f} s (target "
           f"{TARGETS_S['optimise']:.0f} s, {t_opt / t_race:.0f} single races), peak memory "
-          f"{rss / 1024 ** 2:.0f} MB (target {OPTIMISE_MEMORY_B / 1024 ** 2:.0f} MB)")
-    ok &= t_opt <= TARGETS_S["optimise"] and rss <= OPTIMISE_MEMORY_B
+          f"{rss / 1024 ** 2:.0f} MB in its largest process, {tree / 1024 ** 2:.0f} MB summed over "
+          f"its processes (target {OPTIMISE_MEMORY_B / 1024 ** 2:.0f} MB)")
+    ok &= t_opt <= TARGETS_S["optimise"] and tree <= OPTIMISE_MEMORY_B
     print(f"load average {open('/proc/loadavg').read().split()[0]}; CPU time of the timed runs: "
           + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in CPU.items())
           + " (the map runs on threads: its CPU time adds up the cores)")
+    print(f"this machine now: {_calibration_us():.2f} us per ufunc on a 2-element array")
     print("targets met" if ok else "TARGET MISSED")
     return 0 if ok else 1
 
