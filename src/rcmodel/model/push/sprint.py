@@ -298,12 +298,13 @@ def _dynamic_recovery(c, prep, v_rel, kw, guess_s):
     terms, :func:`rcmodel.model.push.recovery.state_prepared`).
 
     The hand is matched at the catch to the chair's speed then, which the recovery's own coasting
-    sets: a fixed point T = T_arm(v_r, v_c(T)), taken in one pass from the decision's estimate
-    ``guess_s`` of this recovery (at the catch speed, :class:`rcmodel.model.push.decisions.
-    Decisions`): v_c = coast(v_r, guess), T = T_arm(v_r, v_c). On three races (pelvis (100, 50),
-    (500, 30), (300, 300) mm) that is within 3e-4 of the converged fixed point (two passes from
-    v_c = v_r: 1e-5, at a third of a race's time); the speed falls by ~1 % over a recovery. The
-    decision makes a wait rare (:mod:`rcmodel.model.push.decisions`).
+    sets: a fixed point T = T_arm(v_r, v_c(T)), taken in one pass from ``guess_s``, the chosen
+    pair's recovery line at the release speed (:meth:`rcmodel.model.push.decisions.Decisions.
+    recovery_estimate`): v_c = coast(v_r, guess), T = T_arm(v_r, v_c), never before the chair has
+    slowed to a speed the arm can match (:func:`rcmodel.model.push.recovery.prepared_recovery`).
+    On three races (pelvis (100, 50), (500, 30), (300, 300) mm) that is within 7e-4 of the
+    converged fixed point; the speed falls by ~1 % over a recovery. The decision makes a wait rare
+    (:mod:`rcmodel.model.push.decisions`).
     """
     v_end = stroke.coast(v_rel, np.where(np.isfinite(guess_s), guess_s, 0.0), **kw)[0]
     return recovery.prepared_recovery(c, prep, v_rel, v_end)
