@@ -13,15 +13,15 @@ def test_bang_bang_rest_to_rest_and_through_speed():
     """Double integrator, |a| <= A in every segment: rest to rest over d takes 2 sqrt(d / A); from
     v0 = v1 = v backwards over d: v_s^2 = v^2 + A d, T = 2 (v + v_s) / A (by hand)."""
     d, a = np.array([0.8]), np.array([50.0])
-    t, vs = recovery._bang_bang(d, np.zeros(1), np.zeros(1), a, a, a, a)
+    t, vs = recovery.bang_bang(d, np.zeros(1), np.zeros(1), a, a, a, a)
     assert t[0] == pytest.approx(2 * np.sqrt(0.8 / 50.0)) and vs[0] == pytest.approx(np.sqrt(40.0))
     v = 3.0
-    t, vs = recovery._bang_bang(-d, np.full(1, v), np.full(1, v), a, a, a, a)
+    t, vs = recovery.bang_bang(-d, np.full(1, v), np.full(1, v), a, a, a, a)
     assert t[0] == pytest.approx(2 * (v + np.sqrt(v * v + 50.0 * 0.8)) / 50.0)
     # braking (eccentric) and speeding up (concentric) at different rates, rest to rest over d:
     # d = v_s^2 / (2 c) + v_s^2 / (2 e), T = v_s / c + v_s / e
     e, c = np.array([80.0]), np.array([20.0])
-    t, vs = recovery._bang_bang(d, np.zeros(1), np.zeros(1), e, e, c, c)
+    t, vs = recovery.bang_bang(d, np.zeros(1), np.zeros(1), e, e, c, c)
     v_s = np.sqrt(2 * 0.8 / (1 / 20.0 + 1 / 80.0))
     assert t[0] == pytest.approx(v_s / 20.0 + v_s / 80.0)
 
@@ -162,7 +162,7 @@ def test_peak_joint_speed_of_one_joint_by_hand():
 
 def test_the_non_limiting_joint_arrives_with_the_limiting_one(case):
     """The recovery's peak joint speeds on a real case: the limiting joint's own bang-bang time is
-    the approximation's T (the repeated acceleration rule gives prepared_time's times); the other
+    the approximation's T (the bounds are prepared_time's, recovery.joint_profiles); the other
     joint's profile, its accelerations scaled by lambda < 1, takes T too; each peak is at least
     the joint's speed at release and catch."""
     from rcmodel.model.push import recovery_speeds
@@ -170,7 +170,7 @@ def test_the_non_limiting_joint_arrives_with_the_limiting_one(case):
     arm, beta, q0, w0, q1, w1 = case
     p = recovery.prepare(arm, beta, q0, q1, w0, w1)
     T = float(recovery.prepared_time(arm, p, 1.0, 1.0))
-    bounds = recovery_speeds._joint_bounds(arm, p, w0, w1)
+    bounds = recovery.joint_profiles(arm, p, w0, w1)[0]
     t_own = recovery.bang_bang(p.d, w0, w1, *bounds)[0]
     assert t_own.max() == pytest.approx(T, rel=1e-12)
     peak, lam, _ = recovery_speeds.stretched_profile(p.d, w0, w1, bounds, T)

@@ -37,7 +37,7 @@ Solved two ways:
     re-integrating its controls with ``solve_ivp`` (``end_error``).
 :func:`approx_time` (fast, for maps and races)
     each joint on its own, time-optimal between its two boundary states with one switch of its
-    torque (bang-bang, closed form, :func:`_bang_bang`): the inertia M_jj it meets when the
+    torque (bang-bang, closed form, :func:`bang_bang`): the inertia M_jj it meets when the
     other joint is held, gravity and the isometric torques at the mean pose, braking segments at
     the eccentric bound, speeding-up segments with the velocity factor at half their top speed;
     T = max over the joints. Its error against :func:`solve` is measured by
@@ -286,7 +286,7 @@ def _reintegrate(arm, beta, x0, x1, s, T, n):
 # fast approximation: each joint alone, bang-bang, eccentric and concentric segments, closed form
 # ------------------------------------------------------------------------------------------
 
-def _bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg):
+def bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg):
     """Minimum time [s] of one joint from speed v0 to v1 over the displacement d, one switch of the
     torque between its two bounds, with constant accelerations per segment: braking a motion in +
     (eccentric extensors) at e_pos, braking a motion in - (eccentric flexors) at e_neg, speeding up
@@ -389,8 +389,19 @@ def prepared_time(arm: Arm, p: Prepared, u0, u1, passes=2):
     """:func:`approx_time` from :func:`prepare`'d cases at hand speeds ``u0`` (release) and ``u1``
     (catch) [m/s] (broadcast against the cases' shape ``S``); both joints at once (last axis)."""
     u0, u1 = np.asarray(u0, float)[..., None], np.asarray(u1, float)[..., None]
-    v0, v1, d = p.a0 * u0, p.a1 * u1, p.d
-    inert, g = p.inertia, p.grav
+    v1 = p.a1 * u1
+    _, t, _ = joint_profiles(arm, p, p.a0 * u0, v1, passes)
+    cap_p, cap_n = arm.speed_caps_by_direction
+    t = np.where((v1 > cap_p) | (v1 < -cap_n), np.inf, t)
+    return t.max(-1)
+
+
+def joint_profiles(arm: Arm, p: Prepared, v0, v1, passes=2):
+    """Each joint's one-switch profile of :func:`approx_time` between joint speeds ``v0``
+    (release) and ``v1`` (catch) [rad/s] (``S + (2,)``): ``(bounds, T_j, v_s)``, the bounds
+    (e_+, e_-, c_+, c_-) [rad/s^2] (braking a flexion, braking an extension, speeding up either
+    way; :func:`bang_bang`), the joint's minimum time and its switch speed."""
+    d, inert, g = p.d, p.inertia, p.grav
     floor = 1e-3
     ecc = handforce.ECCENTRIC_FACTOR
     e_pos = np.maximum((ecc * p.iso[..., 1] + g) / inert, floor)     # braking a flexion
@@ -403,14 +414,13 @@ def prepared_time(arm: Arm, p: Prepared, u0, u1, passes=2):
         top_pos, top_neg = np.minimum(top_pos, cap_p), np.minimum(top_neg, cap_n)
         c_pos = np.maximum((_concentric(arm, p, 0, 0.5 * top_pos) - g) / inert, floor)
         c_neg = np.maximum((_concentric(arm, p, 1, 0.5 * top_neg) + g) / inert, floor)
-        t, vs = _bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg)
+        t, vs = bang_bang(d, v0, v1, e_pos, e_neg, c_pos, c_neg)
         if k == passes - 1:
             break
         # the next pass: halfway to this pass's top speeds (damped fixed point)
         top_pos = 0.5 * (top_pos + np.maximum(np.maximum(hi, vs), 0.0))
         top_neg = 0.5 * (top_neg + np.maximum(-np.minimum(lo, vs), 0.0))
-    t = np.where((v1 > cap_p) | (v1 < -cap_n), np.inf, t)
-    return t.max(-1)
+    return (e_pos, e_neg, c_pos, c_neg), t, vs
 
 
 def catch_limit_m_s(arm: Arm, p: Prepared):
@@ -433,7 +443,7 @@ def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
     broadcast against ``S``; module docstring); inf where the catch asks a joint for a speed its
     muscles cannot reach (velocity factor below 0.02, :attr:`Arm.speed_caps`).
 
-    Per joint (:func:`_bang_bang`): the inertia it meets when the other joint is held,
+    Per joint (:func:`bang_bang`): the inertia it meets when the other joint is held,
     I_j = M_jj, gravity G_j and the isometric torques at the mean pose
     q_m; braking segments (the joint slowing down) at the eccentric bound, (E T_iso -+ G_j) / I_j;
     speeding-up segments at the concentric torque with the velocity factor at half the segment's
@@ -442,11 +452,6 @@ def approx_time(arm: Arm, beta_rad, q0, w0, q1, w1):
     """
     p = prepare(arm, beta_rad, q0, q1, w0, w1)
     return prepared_time(arm, p, 1.0, 1.0)
-
-
-#: The closed form's pieces under public names (:mod:`rcmodel.model.push.recovery_speeds` builds
-#: the recovery's peak joint speeds on them).
-bang_bang, concentric_torque = _bang_bang, _concentric
 
 
 # ------------------------------------------------------------------------------------------

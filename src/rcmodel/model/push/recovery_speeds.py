@@ -28,33 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from rcmodel.model.body import handforce
 from rcmodel.model.push import recovery
 
 #: Bisection steps on lambda (2^-40: the arrival time to ~1e-12 relative).
 ITERATIONS = 40
-
-
-def _joint_bounds(arm, p, v0, v1, passes=2):
-    """(e_+, e_-, c_+, c_-) [rad/s^2] per joint at joint speeds v0 (release), v1 (catch): the
-    braking and speeding-up accelerations :func:`rcmodel.model.push.recovery.prepared_time` gives
-    its bang-bang profiles (the same rule, repeated here; a test holds both to the same times)."""
-    inert, g, floor, ecc = p.inertia, p.grav, 1e-3, handforce.ECCENTRIC_FACTOR
-    e_pos = np.maximum((ecc * p.iso[..., 1] + g) / inert, floor)
-    e_neg = np.maximum((ecc * p.iso[..., 0] - g) / inert, floor)
-    caps = arm.speed_caps
-    cap_p, cap_n = np.array([caps[0], caps[2]]), np.array([caps[1], caps[3]])
-    hi, lo = np.maximum(v0, v1), np.minimum(v0, v1)
-    top_pos, top_neg = np.maximum(hi, 0.0), np.maximum(-lo, 0.0)
-    for k in range(passes):
-        top_pos, top_neg = np.minimum(top_pos, cap_p), np.minimum(top_neg, cap_n)
-        c_pos = np.maximum((recovery.concentric_torque(arm, p, 0, 0.5 * top_pos) - g) / inert, floor)
-        c_neg = np.maximum((recovery.concentric_torque(arm, p, 1, 0.5 * top_neg) + g) / inert, floor)
-        if k < passes - 1:
-            vs = recovery.bang_bang(p.d, v0, v1, e_pos, e_neg, c_pos, c_neg)[1]
-            top_pos = 0.5 * (top_pos + np.maximum(np.maximum(hi, vs), 0.0))
-            top_neg = 0.5 * (top_neg + np.maximum(-np.minimum(lo, vs), 0.0))
-    return e_pos, e_neg, c_pos, c_neg
 
 
 def stretched_profile(d, v0, v1, bounds, time_s, iterations=ITERATIONS):
@@ -83,7 +60,7 @@ def peak_joint_speeds(arm, p, u0, u1, time_s=None):
     docstring: max(|v_0|, |v_1|, |v_s|) of each joint's one-switch profile arriving at T."""
     u0, u1 = np.asarray(u0, float), np.asarray(u1, float)
     v0, v1 = p.a0 * u0[..., None], p.a1 * u1[..., None]
-    bounds = _joint_bounds(arm, p, v0, v1)
+    bounds = recovery.joint_profiles(arm, p, v0, v1)[0]
     t_min = recovery.prepared_time(arm, p, u0, u1)
     T = t_min if time_s is None else np.maximum(np.asarray(time_s, float), t_min)
     with np.errstate(invalid="ignore"):
