@@ -264,3 +264,19 @@ def test_the_full_search_bound_changes_no_answer(paper, monkeypatch):
     monkeypatch.setattr(decisions.Decisions, "_search_all",
                         lambda self, pos, v, seed=None: real(self, pos, v, None))
     np.testing.assert_array_equal(push_sprint.race_time(setup, params, xs, ys), bounded)
+
+
+def test_optimise_names_the_torso_range_when_it_binds(paper):
+    """The push sprint's best race at the box's back edge takes the lowest torso angle of
+    ``limits.torso_deg`` in its pushes: the optimum names ``torso_range`` beside ``box`` (checked
+    against the race at the returned pelvis)."""
+    setup, params = paper
+    opt = push_sprint.optimise(setup, params, x_mm=(400.0, 500.0), y_mm=(0.0, 100.0),
+                               steps_mm=(100.0, 100.0))
+    d = opt.to_dict()
+    race = push_sprint.simulate(setup, params, *(v / 1000 for v in d["pelvis_mm"]))
+    lo, hi = race.summary["beta_deg_range"]
+    t_lo, t_hi = setup.limits.torso_deg
+    assert ("torso_range" in d["active_constraints"]) == (lo <= t_lo or hi >= t_hi)
+    assert ("box" in d["active_constraints"]) == d["at_edge"]
+    assert race.summary["t_100m_s"] == pytest.approx(d["t_100m_s"], rel=1e-12)

@@ -470,7 +470,8 @@ def _sprint_push(args, setup, params) -> int:
         return 2
     out = res.to_dict()
     if opt is not None:
-        out.update({k: opt[k] for k in ("coarse", "fine", "search_box_mm", "at_edge")})
+        out.update({k: opt[k] for k in ("coarse", "fine", "search_box_mm", "at_edge",
+                                        "active_constraints")})
     out.update({"model": "push", "athlete": setup.name, "params": params.name})
     if args.csv:
         _emit_table(res.trace_csv(), args.csv)
@@ -480,6 +481,10 @@ def _sprint_push(args, setup, params) -> int:
         print(f"{args.distance_m:g} m in {out['t_s']:.3f} s, v_finish {out['v_finish_m_s']:.3f} m/s, "
               f"{out['pushes']} pushes at {out['push_frequency_hz']:.2f} Hz, pelvis "
               f"{out['pelvis_mm']} mm (push-recovery model)")
+        if opt is not None and opt["active_constraints"]:
+            print(f"held there by: {', '.join(opt['active_constraints'])} (the search box is an "
+                  "edge of the search, not of the chair: `rcmodel seat --event sprint --model push` "
+                  "answers within the chair's and the body's limits)")
     return 0
 
 

@@ -104,7 +104,8 @@ class Optimum:
     says whether the refined best lies on its boundary (the unconstrained optimum is then outside
     the box). ``active_constraints`` names what holds the optimum where it is: ``box`` for the
     search region's artificial edge (a finding to explain, never an answer), or the model's own
-    limits (e.g. ``wheel_top``); empty for an interior optimum. The seat search a builder sets
+    limits (e.g. ``wheel_top``; ``torso_range`` where the push sprint's best race takes an end of
+    the torso range); empty for an interior optimum. The seat search a builder sets
     (:mod:`rcmodel.model.seat`) names its physical constraints the same way.
     """
 

@@ -60,7 +60,7 @@ rolling resistance or where the chair stops, gives the reason codes of :mod:`rcm
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -487,7 +487,9 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
     pushes). Returns a :class:`~rcmodel.model.search.Optimum` (stages ``{"pelvis_mm",
     "t_100m_s" (or the distance's key), "t_s"}``). ``progress(stage, done, total)``, when given,
     is told each grid's races as they finish (stage "coarse grid" or "fine grid"); ``jobs``
-    processes race the grid's blocks (:func:`race_time`).
+    processes race the grid's blocks (:func:`race_time`). ``active_constraints``: ``box`` on
+    the search box's edge, ``torso_range`` where the best race's pushes take an end of
+    ``limits.torso_deg`` (torso rule ``cycle``).
     """
     race.check_distance(distance_m)
     steps_mm = STEPS_MM if steps_mm is None else tuple(steps_mm)
@@ -518,4 +520,13 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
     def pack(p):
         return {"pelvis_mm": [float(p[0]), float(p[1])], key: float(p[2]), "t_s": float(p[2])}
 
-    return search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
+    opt = search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
+    if _torso_rule(params, torso_rule) == "cycle" and np.isfinite(r.refined[2]):
+        # the torso range binds where the best race's pushes take one of its ends
+        best = simulate(setup, params, r.refined[0] / 1000, r.refined[1] / 1000, distance_m,
+                        torso_rule=torso_rule)
+        lo, hi = best.summary["beta_deg_range"]
+        grid = race.torso_grid_deg(setup)
+        if lo <= grid[0] or hi >= grid[-1]:
+            opt = replace(opt, active_constraints=opt.active_constraints + ("torso_range",))
+    return opt
