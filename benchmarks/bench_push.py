@@ -19,10 +19,12 @@ timed in the same run:
 Last figures (issue 23, 2026-12-22, second session; a shared 2-core machine whose speed varies by
 about 1.5x from one minute to the next: the calibration line prints a tiny-array ufunc, 1.0-2.1
 us): cycle 22-35 ms (17 ms before the recovery's peak joint speeds), map 2.7-3.8 s, race
-188-210 ms (284 ms at the first session's end: the decisions' full search over the real pairs
+178-210 ms (284 ms at the first session's end: the decisions' full search over the real pairs
 only, exact bounds and lazy recovery lines, the refinement on lines, a one-pass recovery),
-optimise 9.2-10.2 s on 2 processes (40-48 s before; 17.7 s in one process), peak memory 240 MB
-per process, 520-560 MB summed over the command's processes (302 MB in one process before).
+optimise 9.2-12.6 s on 2 processes (the same commit 9.5 s and 12.0 s an hour apart; 40-48 s
+before; 17.7 s in one process), so the 10 s target is met only in the machine's faster hours;
+peak memory 240 MB per process, 520-560 MB summed over the command's processes (302 MB in one
+process before).
 
 Each line prints the time, the reference's time and the ratio reference / model, and the
 agreement of the two answers. Exits 1 if a target is missed or an answer disagrees.
