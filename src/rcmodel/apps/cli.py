@@ -459,12 +459,17 @@ def _sprint_push(args, setup, params) -> int:
         steps = (push_sprint.STEPS_MM if list(args.step_mm) == [20.0, 2.0]
                  else tuple(args.step_mm))
         jobs = args.jobs or os.cpu_count() or 1
-        opt = push_sprint.optimise(setup, params, steps_mm=steps, distance_m=args.distance_m,
-                                   progress=_progress_line("sprint search"), jobs=jobs).to_dict()
-        x, y = (v / 1000 for v in opt["pelvis_mm"])
+        opt, res = push_sprint.optimise_race(setup, params, steps_mm=steps,
+                                             distance_m=args.distance_m,
+                                             progress=_progress_line("sprint search"), jobs=jobs)
+        opt = opt.to_dict()
+        if res is None:       # no position races: the race at the box's first corner says why
+            res = push_sprint.simulate(setup, params, *(v / 1000 for v in opt["pelvis_mm"]),
+                                       distance_m=args.distance_m)
     else:
-        opt, (x, y) = None, (v / 1000 for v in args.pelvis_mm)
-    res = push_sprint.simulate(setup, params, x, y, distance_m=args.distance_m)
+        opt = None
+        res = push_sprint.simulate(setup, params, *(v / 1000 for v in args.pelvis_mm),
+                                   distance_m=args.distance_m)
     if not res.ok:     # a model outcome: the same one line and exit status as bad input
         print(f"rcmodel {args.command}: error: {res.message}", file=sys.stderr)
         return 2

@@ -431,18 +431,24 @@ def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_
               progress=None, jobs=1):
     """Race times [s] at many pelvis positions [m] (broadcast, any shape; inf: no race).
 
-    The positions race in lockstep, :data:`RACE_BLOCK` at a time (one batched decision and one
-    batched push per pass), the blocks on ``jobs`` processes (a block's answer is its own: the
-    same times in any number of processes); ``progress(done, total)`` is called after each block.
+    The positions race in lockstep, at most :data:`RACE_BLOCK` at a time (one batched decision and
+    one batched push per pass), the blocks on ``jobs`` processes, as many blocks as a multiple of
+    ``jobs`` (a race's answer is its own: the same times in any blocks and any number of
+    processes); ``progress(done, total)`` is called after each block.
     """
     L = race.check_distance(distance_m)
     rule = _torso_rule(params, torso_rule)
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
     fx, fy = xs.reshape(-1), ys.reshape(-1)
     out = np.empty(fx.size)
-    blocks = [slice(a, min(a + RACE_BLOCK, fx.size)) for a in range(0, fx.size, RACE_BLOCK)]
+    jobs = max(int(jobs), 1)
+    # at most RACE_BLOCK positions a block, as many blocks as a multiple of the processes, of
+    # near-equal sizes (no process left alone with the last, short block)
+    n_blocks = jobs * -(-fx.size // (jobs * RACE_BLOCK)) if jobs > 1 else -(-fx.size // RACE_BLOCK)
+    edges = np.linspace(0, fx.size, max(min(n_blocks, fx.size), 1) + 1).round().astype(int)
+    blocks = [slice(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
     done = 0
-    jobs = min(int(jobs), len(blocks))
+    jobs = min(jobs, len(blocks))
     if jobs > 1:
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -477,10 +483,17 @@ def _fork_context():
     return multiprocessing.get_context("fork" if "fork" in methods else None)
 
 
-def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRINT_BOX_MM["y"],
-             steps_mm=None, distance_m=100.0, refine=False, torso_rule=None,
-             progress=None, jobs=1) -> search.Optimum:
-    """Best pelvis for the shortest race: the paper model's box, coarse to fine.
+def optimise(setup, params, **kw) -> search.Optimum:
+    """Best pelvis for the shortest race (:func:`optimise_race`'s optimum alone)."""
+    return optimise_race(setup, params, **kw)[0]
+
+
+def optimise_race(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"],
+                  y_mm=search.SPRINT_BOX_MM["y"], steps_mm=None, distance_m=100.0, refine=False,
+                  torso_rule=None, progress=None, jobs=1):
+    """Best pelvis for the shortest race: the paper model's box, coarse to fine; returns the
+    :class:`~rcmodel.model.search.Optimum` and the race there (:func:`simulate`; None where no
+    position races).
 
     The box is the paper sprint model's (:data:`rcmodel.model.paper.search.SPRINT_BOX_MM`); the
     grid steps default coarser than the paper model's (each race is a sequence of integrated
@@ -521,12 +534,14 @@ def optimise(setup, params, *, x_mm=search.SPRINT_BOX_MM["x"], y_mm=search.SPRIN
         return {"pelvis_mm": [float(p[0]), float(p[1])], key: float(p[2]), "t_s": float(p[2])}
 
     opt = search.optimum(r, pack, x_mm, y_mm, key="pelvis_mm")
-    if _torso_rule(params, torso_rule) == "cycle" and np.isfinite(r.refined[2]):
+    if not np.isfinite(r.refined[2]):
+        return opt, None
+    best = simulate(setup, params, r.refined[0] / 1000, r.refined[1] / 1000, distance_m,
+                    torso_rule=torso_rule)
+    if best.torso_rule == "cycle":
         # the torso range binds where the best race's pushes take one of its ends
-        best = simulate(setup, params, r.refined[0] / 1000, r.refined[1] / 1000, distance_m,
-                        torso_rule=torso_rule)
         lo, hi = best.summary["beta_deg_range"]
         grid = race.torso_grid_deg(setup)
         if lo <= grid[0] or hi >= grid[-1]:
             opt = replace(opt, active_constraints=opt.active_constraints + ("torso_range",))
-    return opt
+    return opt, best
