@@ -215,7 +215,8 @@ class Decisions:
             if k.size:
                 t0, t1, lm = self._lines(ids[k])
                 trec = self._line_recovery((t0, t1, lm), ve[k], True, v)
-                s[k] = self._rate(dcum[k], n_nodes[k], ve[k], True, trec, lm)
+                # (need holds the matchability test _rate would repeat with lm)
+                s[k] = self._rate(dcum[k], n_nodes[k], ve[k], True, trec)
         # the first best of each position (pairs sorted by position): segment max, first index
         n_e = s.size
         starts = offset
@@ -288,7 +289,8 @@ class Decisions:
             prep = line = None
             if self.dyn:
                 prep = recovery.pair_prepared(sub, c_i, r_i)
-                line = recovery.speed_line(sub, c_i, r_i, ok)
+                t0, t1, lim = recovery.prepared_lines(self.t.c, prep)   # as speed_line, masked
+                line = (np.where(ok, t0, np.inf), np.where(ok, t1, 0.0), np.where(ok, lim, -np.inf))
             self.fine_key, self.fine = key, (sub, c_i, r_i, ok, prep, line)
         sub, c_i, r_i, ok, prep, line = self.fine
         if self.dyn:

@@ -557,21 +557,24 @@ def pair_lines(t, rows, c_i, r_i):
     """:func:`speed_line`'s (T_0, T_1, v_lim) of flat pairs: rows ``rows`` of ``t``, catch nodes
     ``c_i``, release nodes ``r_i`` (1-D), in blocks of :data:`LINE_CHUNK` (the same values in any
     grouping: every operation is element by element)."""
-    c = t.c
     n = np.size(rows)
     t0, t1, lim = np.empty(n), np.empty(n), np.empty(n)
     for a in range(0, n, LINE_CHUNK):           # in blocks that stay in the cache
         s = slice(a, a + LINE_CHUNK)
-        prep = state_prepared(t, rows[s], c_i[s], r_i[s])
-        v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
-        v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
-        v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
-        u = hand_speed_m_s(c, np.stack([v_a, v_b]))             # both speeds in one call
-        t_a, t_b = prepared_time(c.arm, prep, u, u)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
-        t0[s], t1[s], lim[s] = t_a - slope * v_a, slope, v_lim
+        t0[s], t1[s], lim[s] = prepared_lines(t.c, state_prepared(t, rows[s], c_i[s], r_i[s]))
     return t0, t1, lim
+
+
+def prepared_lines(c, prep: Prepared):
+    """:func:`speed_line`'s (T_0, T_1, v_lim) of :func:`prepare`'d pairs (push constants ``c``)."""
+    v_lim = catch_limit_m_s(c.arm, prep) * (c.wheel_radius_m / c.rim_radius_m)
+    v_b = np.minimum(FIT_SPEEDS_M_S[1], 0.95 * v_lim)
+    v_a = np.minimum(FIT_SPEEDS_M_S[0], 0.5 * v_b)
+    u = hand_speed_m_s(c, np.stack([v_a, v_b]))             # both speeds in one call
+    t_a, t_b = prepared_time(c.arm, prep, u, u)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        slope = np.where(v_b > v_a, (t_b - t_a) / (v_b - v_a), 0.0)
+    return t_a - slope * v_a, slope, v_lim
 
 
 def pair_limits_m_s(t, rows, c_i):
