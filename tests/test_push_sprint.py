@@ -280,3 +280,11 @@ def test_optimise_names_the_torso_range_when_it_binds(paper):
     assert ("torso_range" in d["active_constraints"]) == (lo <= t_lo or hi >= t_hi)
     assert ("box" in d["active_constraints"]) == d["at_edge"]
     assert race.summary["t_100m_s"] == pytest.approx(d["t_100m_s"], rel=1e-12)
+
+
+@pytest.mark.parametrize("jobs", [0, -2, 1.5, "2", True])
+def test_race_time_refuses_a_bad_jobs_in_one_line(paper, jobs):
+    setup, params = paper
+    with pytest.raises(InputError) as e:
+        push_sprint.race_time(setup, params, np.array([0.1]), np.array([0.05]), jobs=jobs)
+    assert str(e.value).startswith(f"jobs = {jobs!r}") and "1 or more" in str(e.value)

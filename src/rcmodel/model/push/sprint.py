@@ -441,7 +441,9 @@ def race_time(setup, params, pelvis_x_m, pelvis_y_m, distance_m=100.0, *, torso_
     xs, ys = np.broadcast_arrays(np.asarray(pelvis_x_m, float), np.asarray(pelvis_y_m, float))
     fx, fy = xs.reshape(-1), ys.reshape(-1)
     out = np.empty(fx.size)
-    jobs = max(int(jobs), 1)
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
+        raise InputError(f"jobs = {jobs!r}: allowed a whole number of processes, 1 or more")
+    jobs = int(jobs)
     # at most RACE_BLOCK positions a block, as many blocks as a multiple of the processes, of
     # near-equal sizes (no process left alone with the last, short block)
     n_blocks = jobs * -(-fx.size // (jobs * RACE_BLOCK)) if jobs > 1 else -(-fx.size // RACE_BLOCK)
