@@ -320,7 +320,7 @@ def report(setup=None, params=None) -> Validation:
         for d in ("100", "200", "400"):
             texts[f"{name}_t_{d}m_s"] = f"{res[f't_{d}m_s']:.2f}"
     texts["push_sprint_frequency_hz"] = f"{cr['push_frequency_hz']:.1f}"
-    texts["paper_best_pelvis"] = f"({bp[0]:.0f}, {bp[1]:.0f})" + (
+    texts["paper_best_pelvis"] = f"({bp[0]:.0f}, {bp[1]:.0f}) mm" + (
         ", on the edge of the search box" if best.at_edge else "")
     texts["paper_best_t_100m_s"] = f"{pb['t_100m_s']:.2f}"
     texts["push_at_paper_best_t_100m_s"] = f"{cb['t_100m_s']:.2f}"
